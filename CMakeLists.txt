@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(needleplan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NEEDLEPLAN_BUILD_TESTS "Build the test suite" ON)
+option(NEEDLEPLAN_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(NEEDLEPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The pure core: geometry, plan model, search and the analytic validity checks (no OMPL, no FCL).
+add_library(needleplan_core
+  src/geometry/Angles.cpp
+  src/geometry/Arc.cpp
+  src/geometry/TipFrame.cpp
+  src/geometry/FirstArcFamily.cpp
+  src/geometry/TurningPoint.cpp
+  src/geometry/ReachabilityTori.cpp
+  src/plan/Plan.cpp
+  src/plan/PlanWriter.cpp
+  src/plan/ProblemReader.cpp
+  src/search/DamageMaps.cpp
+  src/search/IndependentInsertions.cpp
+  src/search/MultiTargetSearch.cpp
+  src/search/ProblemSolver.cpp
+  validity/src/AnalyticArcValidator.cpp
+)
+target_include_directories(needleplan_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/validity/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(needleplan_core PRIVATE ${NEEDLEPLAN_WARNINGS})
+set_target_properties(needleplan_core PROPERTIES OUTPUT_NAME needleplan EXPORT_NAME needleplan
+  POSITION_INDEPENDENT_CODE ON)
+add_library(needleplan::needleplan ALIAS needleplan_core)
+
+add_executable(needleplan_cli src/cli/main.cpp src/cli/Summary.cpp)
+target_link_libraries(needleplan_cli PRIVATE needleplan_core Boost::program_options)
+target_compile_options(needleplan_cli PRIVATE ${NEEDLEPLAN_WARNINGS})
+set_target_properties(needleplan_cli PROPERTIES OUTPUT_NAME needleplan)
+
+if(NEEDLEPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(NEEDLEPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

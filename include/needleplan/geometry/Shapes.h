@@ -1,0 +1,33 @@
+#ifndef NEEDLEPLAN_GEOMETRY_SHAPES_H
+#define NEEDLEPLAN_GEOMETRY_SHAPES_H
+
+#include <Eigen/Core>
+
+namespace needleplan
+{
+    /** \brief A solid ball. */
+    struct Sphere
+    {
+        /** \brief Centre. */
+        Eigen::Vector3d center{Eigen::Vector3d::Zero()};
+        /** \brief Radius (> 0). */
+        double radius{0.0};
+    };
+
+    /** \brief A solid axis-aligned box; its boundary belongs to it. */
+    struct AlignedBox
+    {
+        /** \brief Lower corner. */
+        Eigen::Vector3d min{Eigen::Vector3d::Zero()};
+        /** \brief Upper corner (componentwise >= min). */
+        Eigen::Vector3d max{Eigen::Vector3d::Zero()};
+
+        /** \brief True if \e p is inside or on the box, up to \e tolerance. */
+        bool contains(const Eigen::Vector3d &p, double tolerance = 0.0) const
+        {
+            return (p.array() >= min.array() - tolerance).all() && (p.array() <= max.array() + tolerance).all();
+        }
+    };
+}  // namespace needleplan
+
+#endif

@@ -1,0 +1,66 @@
+#ifndef NEEDLEPLAN_PLAN_PLAN_H
+#define NEEDLEPLAN_PLAN_PLAN_H
+
+#include "needleplan/plan/InsertionChain.h"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace needleplan
+{
+    /** \brief One control of a plan (FORMATS.md, "Plan"). */
+    struct PlanStep
+    {
+        /** \brief What the needle does. */
+        enum class Action
+        {
+            Insert,
+            Retract,
+            Spin
+        };
+        /** \brief The control. */
+        Action action{Action::Insert};
+        /** \brief Length for insert and retract; angle in radians for spin. */
+        double value{0.0};
+        /** \brief Target number (from 1) reached at the end of an insert, or 0. */
+        int reachesTarget{0};
+    };
+
+    /** \brief An executable plan: the steps from the port, and their totals. */
+    struct Plan
+    {
+        /** \brief False when no plan exists; then only reason is meaningful. */
+        bool feasible{false};
+        /** \brief Why there is no plan (one sentence). */
+        std::string reason;
+        /** \brief Needle radius of curvature. */
+        double radius{0.0};
+        /** \brief Puncture point on the skin. */
+        Eigen::Vector3d port{Eigen::Vector3d::Zero()};
+        /** \brief Unit tangent at the port. */
+        Eigen::Vector3d insertionDirection{Eigen::Vector3d::UnitZ()};
+        /** \brief Unit bevel direction at the port (towards the first arc's centre). */
+        Eigen::Vector3d bevelDirection{Eigen::Vector3d::UnitX()};
+        /** \brief Target numbers (from 1) in the order reached. */
+        std::vector<int> order;
+        /** \brief The controls, in order. */
+        std::vector<PlanStep> steps;
+        /** \brief Total inserted length. */
+        double tissueDamage{0.0};
+        /** \brief Total retracted length before the last target. */
+        double retractionLength{0.0};
+        /** \brief Number of spins. */
+        int turns{0};
+        /** \brief Skin punctures. */
+        int punctures{0};
+
+        /** \brief The plan that executes \e chain: insert, then per later target retract to the
+            turning point, spin, insert. */
+        static Plan fromChain(const InsertionChain &chain);
+        /** \brief A "no plan" answer with a reason. */
+        static Plan infeasible(const std::string &reason);
+    };
+}  // namespace needleplan
+
+#endif

@@ -1,0 +1,67 @@
+#ifndef NEEDLEPLAN_SEARCH_MULTI_TARGET_SEARCH_H
+#define NEEDLEPLAN_SEARCH_MULTI_TARGET_SEARCH_H
+
+#include "needleplan/plan/InsertionChain.h"
+#include "needleplan/search/ArcValidator.h"
+#include "needleplan/search/DamageMaps.h"
+#include "needleplan/search/SearchSettings.h"
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace needleplan
+{
+    /** \brief The result of a search over a port grid. */
+    struct SearchResult
+    {
+        /** \brief Damage maps per order and their minimum. */
+        DamageMaps maps;
+        /** \brief The least-damage chain over all ports and orders, if any. */
+        std::optional<InsertionChain> best;
+        /** \brief Index of the best port in maps.grid (valid if best). */
+        std::size_t bestPort{0};
+    };
+
+    /** \brief The paper's Algorithm 1 with the exact one-dimensional Algorithm 2: for every
+        target order and port, N12 first arcs rotated about the port-to-first-target chord; on
+        each, every turning point for the next target, and from each new arc every turning point
+        for the one after; the least total inserted length wins.
+
+        Arcs after the first have a forward angle in (0, pi); the first is the minor arc, its
+        heading at the port pointing to increasing z. Ties keep the first found (rotation index,
+        then turning point in increasing s, then order, then port index), so results are
+        deterministic and independent of the thread count. */
+    class MultiTargetSearch
+    {
+    public:
+        /** \brief A search for \e targets with a needle of radius \e radius; \e validator may
+            be null (every arc allowed) and must outlive the search. */
+        MultiTargetSearch(double radius, std::vector<Eigen::Vector3d> targets, const ArcValidator *validator,
+                          SearchSettings settings);
+
+        /** \brief The least-damage chain from \e port for one \e order (indices from 0). */
+        std::optional<InsertionChain> bestChain(const Eigen::Vector3d &port, const std::vector<int> &order) const;
+
+        /** \brief Damage maps over \e grid and the optimum, in parallel over ports. */
+        SearchResult run(const PortGrid &grid) const;
+
+        /** \brief Every target order, in lexicographic order. */
+        const std::vector<std::vector<int>> &orders() const
+        {
+            return orders_;
+        }
+
+    private:
+        struct Branch;
+        void extend(Branch &branch, std::size_t depth) const;
+
+        double radius_;
+        std::vector<Eigen::Vector3d> targets_;
+        const ArcValidator *validator_;
+        SearchSettings settings_;
+        std::vector<std::vector<int>> orders_;
+    };
+}  // namespace needleplan
+
+#endif

@@ -1,0 +1,24 @@
+#ifndef NEEDLEPLAN_SEARCH_SEARCH_SETTINGS_H
+#define NEEDLEPLAN_SEARCH_SEARCH_SETTINGS_H
+
+#include <cstddef>
+#include <functional>
+
+namespace needleplan
+{
+    /** \brief Settings of the multi-target search (Algorithm 1 of the paper). */
+    struct SearchSettings
+    {
+        /** \brief N12: first arcs per port and order, at alpha_k = 2 pi k / N. */
+        unsigned rotationSamples{271};
+        /** \brief Reject turning-point searches the reachability tori rule out (never changes a result). */
+        bool reachabilityFilter{true};
+        /** \brief Worker threads for the port map; 0 means one per hardware thread. */
+        unsigned threads{1};
+        /** \brief Called with (ports done, ports in all) as the map fills; may be called from
+            worker threads, one call at a time. */
+        std::function<void(std::size_t, std::size_t)> progress;
+    };
+}  // namespace needleplan
+
+#endif

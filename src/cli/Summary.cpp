@@ -1,0 +1,128 @@
+#include "Summary.h"
+
+#include "needleplan/geometry/Angles.h"
+
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace needleplan
+{
+    namespace
+    {
+        std::string fixed(double v, int digits)
+        {
+            std::ostringstream out;
+            out << std::fixed << std::setprecision(digits) << v;
+            return out.str();
+        }
+
+        std::string tuple(const std::vector<double> &values, int digits)
+        {
+            std::string s = "(";
+            for (std::size_t i = 0; i < values.size(); ++i)
+                s += (i ? ", " : "") + fixed(values[i], digits);
+            return s + ")";
+        }
+
+        std::string tuple(const Eigen::Vector3d &v, int digits)
+        {
+            return tuple(std::vector<double>{v.x(), v.y(), v.z()}, digits);
+        }
+
+        std::string orderText(const std::vector<int> &order)
+        {
+            std::string s;
+            for (int t : order)
+                s += (s.empty() ? "" : "-") + std::to_string(t);
+            return s;
+        }
+
+        /** The value at \e k of an optional list, formatted, or empty. */
+        std::string listAt(const std::vector<double> &values, std::size_t k, int digits)
+        {
+            return k < values.size() ? fixed(values[k], digits) : "";
+        }
+
+        class Table
+        {
+        public:
+            explicit Table(std::ostream &out, bool withReference) : out_(out), withReference_(withReference)
+            {
+            }
+            void row(const std::string &name, const std::string &ours, const std::string &theirs = "")
+            {
+                out_ << "  " << std::left << std::setw(30) << name << std::setw(30) << ours;
+                if (withReference_)
+                    out_ << theirs;
+                out_ << "\n";
+            }
+
+        private:
+            std::ostream &out_;
+            bool withReference_;
+        };
+
+        void printBaseline(std::ostream &out, const char *name, const IndependentInsertions &baseline,
+                           const std::optional<double> &published)
+        {
+            out << "  " << std::left << std::setw(38) << name;
+            if (baseline.feasible())
+                out << std::setw(12) << fixed(baseline.total(), 5) << baseline.punctures() << " punctures";
+            else
+                out << "some target unreachable";
+            if (published)
+                out << "   (paper " << fixed(*published, 2) << ")";
+            out << "\n";
+        }
+    }  // namespace
+
+    void printSummary(std::ostream &out, const Problem &problem, const Solution &solution)
+    {
+        const Plan &plan = solution.plan;
+        const PublishedReference ref = problem.reference.value_or(PublishedReference{});
+        const bool withReference = problem.reference.has_value();
+        if (!plan.feasible)
+        {
+            out << "No plan: " << plan.reason << "\n";
+            return;
+        }
+        Table table(out, withReference);
+        table.row("quantity", "needleplan", withReference ? (ref.source.empty() ? "published" : ref.source) : "");
+        table.row("optimal target order", orderText(plan.order), orderText(ref.order));
+        table.row("optimal port", tuple(plan.port, 4), ref.port.empty() ? "" : tuple(ref.port, 4));
+        table.row("insertion direction", tuple(plan.insertionDirection, 3),
+                  ref.insertionDirection.empty() ? "" : tuple(ref.insertionDirection, 2));
+        std::size_t insertion = 0, retraction = 0, spin = 0;
+        for (const PlanStep &step : plan.steps)
+        {
+            switch (step.action)
+            {
+                case PlanStep::Action::Insert:
+                    table.row("insertion " + std::to_string(insertion + 1) + " (target " +
+                                  std::to_string(step.reachesTarget) + ")",
+                              fixed(step.value, 5), listAt(ref.insertions, insertion, 5));
+                    ++insertion;
+                    break;
+                case PlanStep::Action::Retract:
+                    table.row("retraction " + std::to_string(retraction + 1), fixed(step.value, 5),
+                              listAt(ref.retractions, retraction, 5));
+                    ++retraction;
+                    break;
+                case PlanStep::Action::Spin:
+                    table.row("turning angle " + std::to_string(spin + 1) + " (deg, signed)",
+                              fixed(toDegrees(step.value), 2), listAt(ref.turnAnglesDeg, spin, 2));
+                    ++spin;
+                    break;
+            }
+        }
+        table.row("total tissue damage", fixed(plan.tissueDamage, 5),
+                  ref.tissueDamage ? fixed(*ref.tissueDamage, 4) : "");
+        table.row("total retraction", fixed(plan.retractionLength, 5));
+        table.row("spins / punctures", std::to_string(plan.turns) + " / " + std::to_string(plan.punctures));
+        out << "\nOne puncture per target (the paper's Fig. 11):\n";
+        printBaseline(out, "independent flexible insertions", solution.flexibleBaseline, ref.independentFlexible);
+        printBaseline(out, "independent straight insertions", solution.straightBaseline, ref.independentStraight);
+    }
+}  // namespace needleplan

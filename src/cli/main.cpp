@@ -1,0 +1,146 @@
+// needleplan: plans a multi-target, single-puncture needle insertion from a problem file.
+#include "Summary.h"
+
+#include "needleplan/plan/PlanWriter.h"
+#include "needleplan/plan/ProblemReader.h"
+#include "needleplan/search/ProblemSolver.h"
+
+#include <boost/program_options.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+namespace po = boost::program_options;
+using namespace needleplan;
+
+namespace
+{
+    /** Exit codes: documented in the README. */
+    constexpr int kExitPlanned = 0;
+    constexpr int kExitBadInput = 1;
+    constexpr int kExitNoPlan = 2;
+
+    const char *kUsage = "usage: needleplan plan PROBLEM.json [-o PLAN.json] [--map MAP.csv] [--threads N] "
+                         "[--no-prefilter] [--quiet]";
+
+    /** Progress on stderr: rewritten in place on a terminal, a few lines otherwise. */
+    class ProgressReporter
+    {
+    public:
+        explicit ProgressReporter(bool enabled) : enabled_(enabled), terminal_(isatty(STDERR_FILENO) != 0)
+        {
+        }
+        void operator()(std::size_t done, std::size_t total)
+        {
+            if (!enabled_)
+                return;
+            const int percent = int(100 * done / total);
+            const int step = terminal_ ? 1 : 25;
+            if (percent / step == lastShown_ / step && done != total)
+                return;
+            lastShown_ = percent;
+            std::cerr << (terminal_ ? "\r" : "") << "needleplan: damage map " << percent << "% (" << done << "/"
+                      << total << " ports)" << (terminal_ && done != total ? "" : "\n") << std::flush;
+        }
+
+    private:
+        bool enabled_;
+        bool terminal_;
+        int lastShown_{-1};
+    };
+
+    struct Options
+    {
+        std::string command, problem, planPath, mapPath;
+        int threads{0};
+        bool noPrefilter{false}, quiet{false};
+    };
+
+    Options parseArguments(int argc, char **argv)
+    {
+        Options o;
+        po::options_description named("options");
+        named.add_options()("help,h", "show this help")("output,o", po::value(&o.planPath), "write the plan JSON here")(
+            "map", po::value(&o.mapPath), "write the damage maps (CSV) here")(
+            "threads", po::value(&o.threads), "worker threads (default: all hardware threads)")(
+            "no-prefilter", po::bool_switch(&o.noPrefilter), "switch the reachability tori pre-filter off")(
+            "quiet", po::bool_switch(&o.quiet), "no progress on stderr");
+        po::options_description hidden;
+        hidden.add_options()("command", po::value(&o.command))("problem", po::value(&o.problem));
+        po::options_description all;
+        all.add(named).add(hidden);
+        po::positional_options_description positional;
+        positional.add("command", 1).add("problem", 1);
+        po::variables_map vm;
+        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+        po::notify(vm);
+        if (vm.count("help"))
+        {
+            std::cout << kUsage << "\n" << named;
+            std::exit(kExitPlanned);
+        }
+        if (o.command != "plan" || o.problem.empty())
+            throw po::error(o.command.empty() || o.command == "plan" ? "a problem file is needed"
+                                                                       : "unknown command '" + o.command + "'");
+        if (o.threads < 0 || o.threads > 256)
+            throw po::error("--threads must be between 0 (all hardware threads) and 256");
+        return o;
+    }
+
+    int run(const Options &o)
+    {
+        Problem problem = readProblemFile(o.problem);
+        if (o.noPrefilter)
+            problem.reachabilityFilter = false;
+        ProgressReporter progress(!o.quiet);
+        const auto start = std::chrono::steady_clock::now();
+        const Solution solution = solveProblem(problem, unsigned(o.threads), std::ref(progress));
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+        std::cout << "needleplan: " << o.problem << "\n  " << problem.targets.size() << " targets, "
+                  << problem.ports.nx << " x " << problem.ports.ny << " ports, " << solution.search.maps.orders.size()
+                  << " orders, N12 = " << problem.rotationSamples << ", reachability filter "
+                  << (problem.reachabilityFilter ? "on" : "off") << ", solved in " << seconds << " s\n\n";
+        printSummary(std::cout, problem, solution);
+
+        if (!o.planPath.empty())
+            writePlanFile(solution.plan, o.planPath);
+        if (!o.mapPath.empty())
+        {
+            std::ofstream map(o.mapPath);
+            solution.search.maps.writeCsv(map);
+            if (!map)
+                throw std::runtime_error(o.mapPath + ": cannot write the damage map");
+        }
+        return solution.plan.feasible ? kExitPlanned : kExitNoPlan;
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Options options;
+    try
+    {
+        options = parseArguments(argc, argv);
+    }
+    catch (const po::error &e)
+    {
+        std::cerr << "needleplan: " << e.what() << "\n" << kUsage << "\n";
+        return kExitBadInput;
+    }
+    try
+    {
+        return run(options);
+    }
+    catch (const ProblemError &e)
+    {
+        std::cerr << "needleplan: error: " << e.what() << "\n";
+    }
+    catch (const std::exception &e)
+    {
+        std::cerr << "needleplan: error: " << e.what() << "\n";
+    }
+    return kExitBadInput;
+}

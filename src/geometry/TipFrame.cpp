@@ -1,0 +1,42 @@
+#include "needleplan/geometry/TipFrame.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace needleplan
+{
+    TipFrame::TipFrame(const Eigen::Vector3d &position, const Eigen::Vector3d &heading, const Eigen::Vector3d &bevel)
+      : position_(position), heading_(heading.normalized())
+    {
+        // Gram-Schmidt keeps the frame orthonormal even if the caller's bevel is slightly off.
+        bevel_ = (bevel - bevel.dot(heading_) * heading_).normalized();
+    }
+
+    void TipFrame::insert(double length, double radius)
+    {
+        advance(length / radius, radius);
+    }
+
+    void TipFrame::retract(double length, double radius)
+    {
+        advance(-length / radius, radius);
+    }
+
+    void TipFrame::spin(double angle)
+    {
+        bevel_ = bevel_ * std::cos(angle) + heading_.cross(bevel_) * std::sin(angle);
+    }
+
+    void TipFrame::advance(double angle, double radius)
+    {
+        // On the circle with centre C = p + R b: p(phi) = C - R b cos(phi) + R t sin(phi).
+        const Eigen::Vector3d centre = position_ + radius * bevel_;
+        const double c = std::cos(angle);
+        const double s = std::sin(angle);
+        const Eigen::Vector3d heading = heading_ * c + bevel_ * s;
+        const Eigen::Vector3d bevel = bevel_ * c - heading_ * s;
+        position_ = centre - radius * bevel;
+        heading_ = heading;
+        bevel_ = bevel;
+    }
+}  // namespace needleplan

@@ -1,0 +1,117 @@
+#include "needleplan/geometry/TurningPoint.h"
+
+#include "needleplan/geometry/Angles.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace needleplan
+{
+    namespace
+    {
+        /** Relative tolerance for round-off in the closed-form coefficients. */
+        constexpr double kCoefficientTolerance = 1e-13;
+        /** Angular tolerance (radians) for a root at the very end of the arc. */
+        constexpr double kEndTolerance = 1e-12;
+
+        /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
+            at both ends); returns a negative value otherwise. */
+        double onArcParameter(double s, double angle)
+        {
+            const double w = wrapToTwoPi(s);
+            if (w <= angle)
+                return w;
+            if (w <= angle + kEndTolerance)
+                return angle;
+            if (w >= 2.0 * kPi - kEndTolerance)
+                return 0.0;
+            return -1.0;
+        }
+
+        void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out)
+        {
+            if (out.count < out.points.size() && turningPointAt(arc, s, target, out.points[out.count]))
+                ++out.count;
+        }
+    }  // namespace
+
+    double turningFunction(const Arc &arc, double s, const Eigen::Vector3d &target)
+    {
+        const Eigen::Vector3d d = target - arc.pointAt(s);
+        const double a = d.dot(arc.headingAt(s));
+        const double b = (d - a * arc.headingAt(s)).norm();
+        return std::hypot(a, arc.radius - b) - arc.radius;
+    }
+
+    bool turningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out)
+    {
+        const double r = arc.radius;
+        const Eigen::Vector3d point = arc.pointAt(s);
+        const Eigen::Vector3d heading = arc.headingAt(s);
+        const Eigen::Vector3d d = target - point;
+        const double a = d.dot(heading);
+        const Eigen::Vector3d across = d - a * heading;
+        const double b = across.norm();
+        if (!(b > 1e-14 * std::max(d.norm(), r)))
+            return false;  // target on the heading line: no arc plane
+        const Eigen::Vector3d m = across / b;  // new bevel: puts the target in the new arc's plane
+
+        out.s = s;
+        out.next.radius = r;
+        out.next.center = point + r * m;
+        out.next.e1 = -m;
+        out.next.e2 = heading;
+        out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
+        out.spin = signedAngle(arc.bevelAt(s), m, heading);
+        out.residual = std::abs(std::hypot(a, r - b) - r);
+        return true;
+    }
+
+    TurningPoints findTurningPoints(const Arc &arc, const Eigen::Vector3d &target)
+    {
+        // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x) and
+        // u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with K = |T - C|^2 + R^2.
+        // g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2), which reduces to
+        //   A0 - B0 cos u = 0,  A0 = K (K - 4 R^2) + 4 R^2 rho^2,  B0 = 4 R rho (K - 2 R^2).
+        const double r = arc.radius;
+        const Eigen::Vector3d rel = target - arc.center;
+        const double x = rel.dot(arc.e1);
+        const double y = rel.dot(arc.e2);
+        const double rho2 = x * x + y * y;
+        const double rho = std::sqrt(rho2);
+        const double k = rel.squaredNorm() + r * r;
+        const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
+        const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
+        const double scale = k * k;
+
+        TurningPoints out;
+        if (std::abs(b0) <= kCoefficientTolerance * scale)
+        {
+            // g does not depend on s: either no point works or (target on this very circle)
+            // every point does; then only the ends are reported.
+            if (std::abs(a0) <= kCoefficientTolerance * scale)
+            {
+                addAt(arc, 0.0, target, out);
+                if (arc.angle > 0.0)
+                    addAt(arc, arc.angle, target, out);
+            }
+            return out;
+        }
+        const double cosU = a0 / b0;
+        if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
+            return out;
+        const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
+        const double psi = std::atan2(y, x);
+        double roots[2] = {onArcParameter(psi - delta, arc.angle), onArcParameter(psi + delta, arc.angle)};
+        const bool single = delta == 0.0 || delta == kPi;
+        if (single)
+            roots[1] = -1.0;
+        if (roots[0] > roots[1] && roots[1] >= 0.0)
+            std::swap(roots[0], roots[1]);
+        for (double s : roots)
+            if (s >= 0.0)
+                addAt(arc, s, target, out);
+        return out;
+    }
+}  // namespace needleplan

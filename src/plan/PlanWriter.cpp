@@ -1,0 +1,80 @@
+#include "needleplan/plan/PlanWriter.h"
+
+#include "needleplan/geometry/Angles.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace needleplan
+{
+    namespace
+    {
+        using json = nlohmann::ordered_json;
+
+        double finite(double v, const char *what)
+        {
+            if (!std::isfinite(v))
+                throw std::logic_error(std::string("internal error: non-finite ") + what + " in a plan");
+            return v;
+        }
+
+        json vector(const Eigen::Vector3d &v, const char *what)
+        {
+            return json::array({finite(v.x(), what), finite(v.y(), what), finite(v.z(), what)});
+        }
+
+        json step(const PlanStep &s)
+        {
+            switch (s.action)
+            {
+                case PlanStep::Action::Insert:
+                {
+                    json j = {{"action", "insert"}, {"length", finite(s.value, "insert length")}};
+                    if (s.reachesTarget > 0)
+                        j["reaches_target"] = s.reachesTarget;
+                    return j;
+                }
+                case PlanStep::Action::Retract:
+                    return {{"action", "retract"}, {"length", finite(s.value, "retract length")}};
+                case PlanStep::Action::Spin:
+                    return {{"action", "spin"}, {"angle_deg", finite(toDegrees(s.value), "spin angle")}};
+            }
+            throw std::logic_error("internal error: unknown plan step");
+        }
+    }  // namespace
+
+    std::string planToJson(const Plan &plan)
+    {
+        json doc;
+        doc["feasible"] = plan.feasible;
+        if (!plan.feasible)
+        {
+            doc["reason"] = plan.reason;
+            return doc.dump(2) + "\n";
+        }
+        doc["radius"] = finite(plan.radius, "radius");
+        doc["port"] = vector(plan.port, "port");
+        doc["insertion_direction"] = vector(plan.insertionDirection, "insertion direction");
+        doc["bevel_direction"] = vector(plan.bevelDirection, "bevel direction");
+        doc["order"] = plan.order;
+        doc["steps"] = json::array();
+        for (const PlanStep &s : plan.steps)
+            doc["steps"].push_back(step(s));
+        doc["tissue_damage"] = finite(plan.tissueDamage, "tissue damage");
+        doc["retraction_length"] = finite(plan.retractionLength, "retraction length");
+        doc["turns"] = plan.turns;
+        doc["punctures"] = plan.punctures;
+        return doc.dump(2) + "\n";
+    }
+
+    void writePlanFile(const Plan &plan, const std::string &path)
+    {
+        const std::string text = planToJson(plan);
+        std::ofstream out(path);
+        if (!out || !(out << text))
+            throw std::runtime_error(path + ": cannot write the plan file");
+    }
+}  // namespace needleplan

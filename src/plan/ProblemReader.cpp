@@ -1,0 +1,375 @@
+#include "needleplan/plan/ProblemReader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+namespace needleplan
+{
+    namespace
+    {
+        using nlohmann::json;
+
+        /** Most targets the exhaustive order search accepts (7! orders). */
+        constexpr std::size_t kMaxTargets = 7;
+        /** Most first arcs (orders x ports x rotations) one search may try: about a minute. */
+        constexpr double kMaxFirstArcs = 2e9;
+        constexpr std::size_t kMaxPorts = 1000000;
+        constexpr long long kMaxRotationSamples = 100000;
+
+        std::string formatNumber(double v)
+        {
+            std::ostringstream out;
+            out.precision(12);
+            out << v;
+            return out.str();
+        }
+
+        std::string formatPoint(const Eigen::Vector3d &p)
+        {
+            return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
+        }
+
+        /** A JSON value with its path in the document, for errors that name the field. */
+        class Field
+        {
+        public:
+            Field(const json &value, std::string path) : value_(value), path_(std::move(path))
+            {
+            }
+
+            [[noreturn]] void fail(const std::string &what) const
+            {
+                throw ProblemError("field '" + path_ + "': " + what);
+            }
+
+            const std::string &path() const
+            {
+                return path_;
+            }
+
+            const json &value() const
+            {
+                return value_;
+            }
+
+            /** An object whose keys are all in \e allowed. */
+            const Field &object(std::initializer_list<const char *> allowed) const
+            {
+                if (!value_.is_object())
+                    fail("must be an object");
+                for (const auto &item : value_.items())
+                {
+                    bool known = false;
+                    for (const char *key : allowed)
+                        known = known || item.key() == key;
+                    if (!known)
+                        throw ProblemError("unknown field '" + child(item.key()) + "'");
+                }
+                return *this;
+            }
+
+            bool has(const char *key) const
+            {
+                return value_.contains(key);
+            }
+
+            Field at(const char *key) const
+            {
+                if (!value_.contains(key))
+                    throw ProblemError("missing field '" + child(key) + "'");
+                return {value_.at(key), child(key)};
+            }
+
+            Field at(std::size_t index) const
+            {
+                return {value_.at(index), path_ + "[" + std::to_string(index) + "]"};
+            }
+
+            std::size_t arraySize(std::size_t minSize, std::size_t maxSize) const
+            {
+                if (!value_.is_array())
+                    fail("must be an array");
+                const std::size_t n = value_.size();
+                if (n < minSize || n > maxSize)
+                {
+                    if (minSize == maxSize)
+                        fail("must have " + std::to_string(minSize) + " entries, not " + std::to_string(n));
+                    fail("must have " + std::to_string(minSize) + " to " + std::to_string(maxSize) + " entries, not " +
+                         std::to_string(n));
+                }
+                return n;
+            }
+
+            double number() const
+            {
+                if (!value_.is_number())
+                    fail("must be a number");
+                const double v = value_.get<double>();
+                if (!std::isfinite(v))
+                    fail("must be a finite number");
+                return v;
+            }
+
+            double positive() const
+            {
+                const double v = number();
+                if (!(v > 0.0))
+                    fail("must be > 0, not " + formatNumber(v));
+                return v;
+            }
+
+            long long integer(long long lo, long long hi) const
+            {
+                if (!value_.is_number_integer())
+                    fail("must be an integer");
+                const long long v = value_.get<long long>();
+                if (v < lo || v > hi)
+                    fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", not " +
+                         std::to_string(v));
+                return v;
+            }
+
+            bool boolean() const
+            {
+                if (!value_.is_boolean())
+                    fail("must be true or false");
+                return value_.get<bool>();
+            }
+
+            std::string string() const
+            {
+                if (!value_.is_string())
+                    fail("must be a string");
+                return value_.get<std::string>();
+            }
+
+            Eigen::Vector3d point() const
+            {
+                arraySize(3, 3);
+                return {at(std::size_t(0)).number(), at(std::size_t(1)).number(), at(std::size_t(2)).number()};
+            }
+
+            std::vector<double> numbers(std::size_t minSize, std::size_t maxSize) const
+            {
+                std::vector<double> out(arraySize(minSize, maxSize));
+                for (std::size_t i = 0; i < out.size(); ++i)
+                    out[i] = at(i).number();
+                return out;
+            }
+
+        private:
+            std::string child(const std::string &key) const
+            {
+                return path_.empty() ? key : path_ + "." + key;
+            }
+
+            const json &value_;
+            std::string path_;
+        };
+
+        std::pair<double, double> readRange(const Field &f)
+        {
+            f.arraySize(2, 2);
+            const double lo = f.at(std::size_t(0)).number();
+            const double hi = f.at(std::size_t(1)).number();
+            if (lo > hi)
+                f.fail("inverted range [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+            return {lo, hi};
+        }
+
+        std::size_t readCount(const Field &grid, std::size_t axis, std::pair<double, double> range, const char *name)
+        {
+            const Field f = grid.at(axis);
+            const auto n = std::size_t(f.integer(1, kMaxPorts));
+            const bool point = range.first == range.second;
+            if (n == 1 && !point)
+                f.fail(std::string("a count of 1 needs ports.") + name + " to have equal ends");
+            if (n > 1 && point)
+                f.fail(std::string("ports.") + name + " is an empty range, so its count must be 1");
+            return n;
+        }
+
+        PortGrid readPorts(const Field &f)
+        {
+            f.object({"x", "y", "z", "grid"});
+            PortGrid grid;
+            const auto x = readRange(f.at("x"));
+            const auto y = readRange(f.at("y"));
+            grid.xMin = x.first;
+            grid.xMax = x.second;
+            grid.yMin = y.first;
+            grid.yMax = y.second;
+            grid.z = f.at("z").number();
+            const Field g = f.at("grid");
+            g.arraySize(2, 2);
+            grid.nx = readCount(g, 0, x, "x");
+            grid.ny = readCount(g, 1, y, "y");
+            if (grid.size() > kMaxPorts)
+                g.fail("at most " + std::to_string(kMaxPorts) + " ports, not " + std::to_string(grid.size()));
+            return grid;
+        }
+
+        AlignedBox readBox(const Field &f, const char *minKey, const char *maxKey)
+        {
+            AlignedBox box{f.at(minKey).point(), f.at(maxKey).point()};
+            for (int i = 0; i < 3; ++i)
+                if (!(box.min[i] < box.max[i]))
+                    f.fail(std::string("'") + minKey + "' must be below '" + maxKey + "' in every coordinate");
+            return box;
+        }
+
+        void readObstacles(const Field &f, Problem &problem)
+        {
+            const std::size_t n = f.arraySize(0, 100000);
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                const Field o = f.at(i);
+                if (!o.value().is_object())
+                    o.fail("must be an object");
+                const std::string type = o.at("type").string();
+                if (type == "sphere")
+                {
+                    o.object({"type", "center", "radius"});
+                    problem.spheres.push_back({o.at("center").point(), o.at("radius").positive()});
+                }
+                else if (type == "box" || type == "mesh")
+                    o.at("type").fail("'" + type + "' obstacles need the FCL validity layer, which is not built yet; "
+                                      "use spheres");
+                else
+                    o.at("type").fail("unknown obstacle type '" + type + "' (expected sphere, box or mesh)");
+            }
+        }
+
+        PublishedReference readReference(const Field &f)
+        {
+            f.object({"source", "order", "port", "insertion_direction", "insertions", "retractions",
+                      "turn_angles_deg", "tissue_damage", "independent_flexible", "independent_straight"});
+            PublishedReference ref;
+            if (f.has("source"))
+                ref.source = f.at("source").string();
+            if (f.has("order"))
+                for (double v : f.at("order").numbers(1, kMaxTargets))
+                    ref.order.push_back(int(v));
+            if (f.has("port"))
+                ref.port = f.at("port").numbers(2, 3);
+            if (f.has("insertion_direction"))
+                ref.insertionDirection = f.at("insertion_direction").numbers(3, 3);
+            if (f.has("insertions"))
+                ref.insertions = f.at("insertions").numbers(0, kMaxTargets);
+            if (f.has("retractions"))
+                ref.retractions = f.at("retractions").numbers(0, kMaxTargets);
+            if (f.has("turn_angles_deg"))
+                ref.turnAnglesDeg = f.at("turn_angles_deg").numbers(0, kMaxTargets);
+            if (f.has("tissue_damage"))
+                ref.tissueDamage = f.at("tissue_damage").number();
+            if (f.has("independent_flexible"))
+                ref.independentFlexible = f.at("independent_flexible").number();
+            if (f.has("independent_straight"))
+                ref.independentStraight = f.at("independent_straight").number();
+            return ref;
+        }
+
+        void checkTargets(const Field &f, const Problem &p)
+        {
+            const double coincident = 1e-9 * p.radius;
+            for (std::size_t i = 0; i < p.targets.size(); ++i)
+            {
+                const Eigen::Vector3d &t = p.targets[i];
+                const std::string name = f.at(i).path() + " " + formatPoint(t);
+                if (!(t.z() > p.ports.z))
+                    throw ProblemError("field '" + name + "': lies on the skin side of the port plane z = " +
+                                       formatNumber(p.ports.z));
+                if (p.tissue && !p.tissue->contains(t))
+                    throw ProblemError("field '" + name + "': lies outside the tissue box");
+                for (std::size_t j = 0; j < i; ++j)
+                    if ((t - p.targets[j]).norm() <= coincident)
+                        throw ProblemError("field '" + name + "': coincides with targets[" + std::to_string(j) + "]");
+                for (std::size_t k = 0; k < p.spheres.size(); ++k)
+                    if ((t - p.spheres[k].center).norm() <= p.spheres[k].radius)
+                        throw ProblemError("field '" + name + "': lies inside obstacles[" + std::to_string(k) + "]");
+            }
+        }
+
+        Problem readDocument(const json &doc)
+        {
+            const Field root(doc, "");
+            root.object({"needle", "targets", "ports", "search", "tissue", "obstacles", "reference"});
+            Problem p;
+            const Field needle = root.at("needle");
+            needle.object({"radius"});
+            p.radius = needle.at("radius").positive();
+
+            const Field targets = root.at("targets");
+            const std::size_t n = targets.arraySize(1, kMaxTargets);
+            for (std::size_t i = 0; i < n; ++i)
+                p.targets.push_back(targets.at(i).point());
+
+            p.ports = readPorts(root.at("ports"));
+
+            const Field search = root.at("search");
+            search.object({"rotation_samples", "reachability_filter"});
+            p.rotationSamples = unsigned(search.at("rotation_samples").integer(1, kMaxRotationSamples));
+            if (search.has("reachability_filter"))
+                p.reachabilityFilter = search.at("reachability_filter").boolean();
+
+            if (root.has("tissue"))
+            {
+                const Field tissue = root.at("tissue");
+                tissue.object({"min", "max"});
+                p.tissue = readBox(tissue, "min", "max");
+            }
+            if (root.has("obstacles"))
+                readObstacles(root.at("obstacles"), p);
+            if (root.has("reference"))
+                p.reference = readReference(root.at("reference"));
+
+            checkTargets(targets, p);
+            double orders = 1.0;
+            for (std::size_t i = 2; i <= n; ++i)
+                orders *= double(i);
+            const double work = orders * double(p.ports.size()) * double(p.rotationSamples);
+            if (work > kMaxFirstArcs)
+                search.at("rotation_samples")
+                    .fail("the search would try " + formatNumber(work) + " first arcs (orders x ports x rotations), "
+                          "more than the limit of " + formatNumber(kMaxFirstArcs) + "; reduce it, ports.grid or targets");
+            return p;
+        }
+    }  // namespace
+
+    Problem parseProblem(const std::string &text, const std::string &origin)
+    {
+        json doc;
+        try
+        {
+            doc = json::parse(text);
+        }
+        catch (const json::parse_error &e)
+        {
+            std::string what = e.what();
+            const auto colon = what.find("parse error");
+            throw ProblemError(origin + ": malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
+        }
+        try
+        {
+            return readDocument(doc);
+        }
+        catch (const ProblemError &e)
+        {
+            throw ProblemError(origin + ": " + e.what());
+        }
+    }
+
+    Problem readProblemFile(const std::string &path)
+    {
+        std::ifstream in(path);
+        if (!in)
+            throw ProblemError(path + ": cannot open the problem file");
+        std::ostringstream text;
+        text << in.rdbuf();
+        return parseProblem(text.str(), path);
+    }
+}  // namespace needleplan

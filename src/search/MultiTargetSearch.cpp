@@ -1,0 +1,194 @@
+#include "needleplan/search/MultiTargetSearch.h"
+
+#include "needleplan/geometry/Angles.h"
+#include "needleplan/geometry/FirstArcFamily.h"
+#include "needleplan/geometry/ReachabilityTori.h"
+#include "needleplan/geometry/TurningPoint.h"
+
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <mutex>
+#include <numeric>
+#include <thread>
+
+namespace needleplan
+{
+    namespace
+    {
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+        std::vector<std::vector<int>> allOrders(std::size_t n)
+        {
+            std::vector<int> order(n);
+            std::iota(order.begin(), order.end(), 0);
+            std::vector<std::vector<int>> orders;
+            do
+                orders.push_back(order);
+            while (std::next_permutation(order.begin(), order.end()));
+            return orders;
+        }
+
+        /** The arcs of the first-arc family that leave the port into the tissue. */
+        bool entersTissue(const Arc &first)
+        {
+            return first.e2.z() > 0.0;
+        }
+
+        /** The paper's pattern allows later arcs a forward angle in (0, pi). */
+        bool allowedForwardAngle(const Arc &arc)
+        {
+            return arc.angle > 0.0 && arc.angle < kPi;
+        }
+    }  // namespace
+
+    /** The chain being grown depth-first and the best complete one so far. */
+    struct MultiTargetSearch::Branch
+    {
+        InsertionChain current;
+        double cost{0.0};
+        InsertionChain best;
+        double bestCost{kInfinity};
+    };
+
+    MultiTargetSearch::MultiTargetSearch(double radius, std::vector<Eigen::Vector3d> targets,
+                                         const ArcValidator *validator, SearchSettings settings)
+      : radius_(radius)
+      , targets_(std::move(targets))
+      , validator_(validator)
+      , settings_(std::move(settings))
+      , orders_(allOrders(targets_.size()))
+    {
+    }
+
+    void MultiTargetSearch::extend(Branch &branch, std::size_t depth) const
+    {
+        const std::vector<int> &order = branch.current.order;
+        if (depth + 1 == order.size())
+        {
+            if (branch.cost < branch.bestCost)
+            {
+                branch.bestCost = branch.cost;
+                branch.best = branch.current;
+            }
+            return;
+        }
+        const Arc arc = branch.current.arcs[depth];
+        const Eigen::Vector3d &target = targets_[order[depth + 1]];
+        if (settings_.reachabilityFilter && !mayReach(arc, target))
+            return;
+        for (const TurningPoint &tp : findTurningPoints(arc, target))
+        {
+            const double cost = branch.cost + tp.next.length();
+            // Later arcs only add length, so a branch already as long as the best cannot win.
+            if (!allowedForwardAngle(tp.next) || cost >= branch.bestCost)
+                continue;
+            if (validator_ != nullptr && !validator_->isArcValid(tp.next))
+                continue;
+            branch.current.arcs.push_back(tp.next);
+            branch.current.turnParams.push_back(tp.s);
+            branch.current.spins.push_back(tp.spin);
+            const double before = branch.cost;
+            branch.cost = cost;
+            extend(branch, depth + 1);
+            branch.cost = before;
+            branch.current.arcs.pop_back();
+            branch.current.turnParams.pop_back();
+            branch.current.spins.pop_back();
+        }
+    }
+
+    std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
+                                                               const std::vector<int> &order) const
+    {
+        const Eigen::Vector3d &first = targets_[order[0]];
+        const FirstArcFamily family = order.size() > 1 ? FirstArcFamily(port, first, radius_, targets_[order[1]])
+                                                       : FirstArcFamily(port, first, radius_);
+        if (!family.exists())
+            return std::nullopt;
+        Branch branch;
+        branch.current.port = port;
+        branch.current.order = order;
+        branch.current.arcs.reserve(order.size());
+        const unsigned n = settings_.rotationSamples;
+        for (unsigned k = 0; k < n && family.arcLength() < branch.bestCost; ++k)
+        {
+            const double alpha = 2.0 * kPi * double(k) / double(n);
+            const Arc arc = family.arcAt(alpha);
+            if (!entersTissue(arc) || (validator_ != nullptr && !validator_->isArcValid(arc)))
+                continue;
+            branch.current.arcs.assign(1, arc);
+            branch.current.rotation = alpha;
+            branch.cost = arc.length();
+            extend(branch, 0);
+        }
+        if (branch.bestCost == kInfinity)
+            return std::nullopt;
+        return branch.best;
+    }
+
+    SearchResult MultiTargetSearch::run(const PortGrid &grid) const
+    {
+        const std::size_t ports = grid.size();
+        SearchResult result;
+        DamageMaps &maps = result.maps;
+        maps.grid = grid;
+        maps.orders = orders_;
+        maps.perOrder.assign(orders_.size(), std::vector<double>(ports, kInfinity));
+        maps.minimum.assign(ports, kInfinity);
+        maps.bestOrder.assign(ports, -1);
+        std::vector<std::optional<InsertionChain>> bestAtPort(ports);
+
+        // Each port is solved alone and written to its own slots, so the thread count cannot
+        // change any number.
+        auto solvePort = [&](std::size_t p) {
+            const Eigen::Vector3d port = grid.port(p);
+            for (std::size_t o = 0; o < orders_.size(); ++o)
+            {
+                std::optional<InsertionChain> chain = bestChain(port, orders_[o]);
+                if (!chain)
+                    continue;
+                const double damage = chain->damage();
+                maps.perOrder[o][p] = damage;
+                if (damage < maps.minimum[p])
+                {
+                    maps.minimum[p] = damage;
+                    maps.bestOrder[p] = int(o);
+                    bestAtPort[p] = std::move(chain);
+                }
+            }
+        };
+
+        std::atomic<std::size_t> next{0};
+        std::atomic<std::size_t> done{0};
+        std::mutex progressMutex;
+        auto worker = [&]() {
+            for (std::size_t p = next++; p < ports; p = next++)
+            {
+                solvePort(p);
+                const std::size_t finished = ++done;
+                if (settings_.progress)
+                {
+                    std::lock_guard<std::mutex> lock(progressMutex);
+                    settings_.progress(finished, ports);
+                }
+            }
+        };
+        unsigned threads = settings_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : settings_.threads;
+        threads = unsigned(std::min<std::size_t>(threads, std::max<std::size_t>(ports, 1)));
+        std::vector<std::thread> pool;
+        for (unsigned i = 1; i < threads; ++i)
+            pool.emplace_back(worker);
+        worker();
+        for (std::thread &t : pool)
+            t.join();
+
+        for (std::size_t p = 0; p < ports; ++p)
+            if (bestAtPort[p] && (!result.best || maps.minimum[p] < maps.minimum[result.bestPort]))
+            {
+                result.best = bestAtPort[p];
+                result.bestPort = p;
+            }
+        return result;
+    }
+}  // namespace needleplan
