@@ -6,10 +6,16 @@
 namespace needleplan
 {
     TipFrame::TipFrame(const Eigen::Vector3d &position, const Eigen::Vector3d &heading, const Eigen::Vector3d &bevel)
-      : position_(position), heading_(heading.normalized())
+      : position_(position), heading_(heading), bevel_(bevel)
     {
-        // Gram-Schmidt keeps the frame orthonormal even if the caller's bevel is slightly off.
-        bevel_ = (bevel - bevel.dot(heading_) * heading_).normalized();
+        orthonormalize();
+    }
+
+    void TipFrame::orthonormalize()
+    {
+        // Gram-Schmidt: round-off in t . b would otherwise grow with every motion.
+        heading_.normalize();
+        bevel_ = (bevel_ - bevel_.dot(heading_) * heading_).normalized();
     }
 
     void TipFrame::insert(double length, double radius)
@@ -24,7 +30,9 @@ namespace needleplan
 
     void TipFrame::spin(double angle)
     {
-        bevel_ = bevel_ * std::cos(angle) + heading_.cross(bevel_) * std::sin(angle);
+        const Eigen::Vector3d side = heading_.cross(bevel_);
+        bevel_ = bevel_ * std::cos(angle) + side * std::sin(angle);
+        orthonormalize();
     }
 
     void TipFrame::advance(double angle, double radius)
@@ -38,5 +46,6 @@ namespace needleplan
         position_ = centre - radius * bevel;
         heading_ = heading;
         bevel_ = bevel;
+        orthonormalize();
     }
 }  // namespace needleplan

@@ -33,6 +33,119 @@ namespace needleplan
             return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
         }
 
+        /** The DOM parser of nlohmann::json, also tracking where in the document it is, so that
+            errors the parser itself raises (syntax, a number overflowing to infinity) name the
+            field too. */
+        class PathTrackingSax : public nlohmann::detail::json_sax_dom_parser<json>
+        {
+            using Base = nlohmann::detail::json_sax_dom_parser<json>;
+
+        public:
+            explicit PathTrackingSax(json &document) : Base(document, true)
+            {
+            }
+
+            bool null()
+            {
+                return element() && Base::null();
+            }
+            bool boolean(bool v)
+            {
+                return element() && Base::boolean(v);
+            }
+            bool number_integer(json::number_integer_t v)
+            {
+                return element() && Base::number_integer(v);
+            }
+            bool number_unsigned(json::number_unsigned_t v)
+            {
+                return element() && Base::number_unsigned(v);
+            }
+            bool number_float(json::number_float_t v, const json::string_t &text)
+            {
+                return element() && Base::number_float(v, text);
+            }
+            bool string(json::string_t &v)
+            {
+                return element() && Base::string(v);
+            }
+            bool start_object(std::size_t n)
+            {
+                element();
+                frames_.push_back({false, "", 0});
+                return Base::start_object(n);
+            }
+            bool key(json::string_t &k)
+            {
+                frames_.back().key = k;
+                return Base::key(k);
+            }
+            bool end_object()
+            {
+                frames_.pop_back();
+                return Base::end_object();
+            }
+            bool start_array(std::size_t n)
+            {
+                element();
+                frames_.push_back({true, "", 0});
+                return Base::start_array(n);
+            }
+            bool end_array()
+            {
+                frames_.pop_back();
+                return Base::end_array();
+            }
+            template <class Exception>
+            bool parse_error(std::size_t, const std::string &, const Exception &ex)
+            {
+                std::string what = ex.what();
+                const auto bracket = what.find("] ");
+                if (bracket != std::string::npos)
+                    what = what.substr(bracket + 2);  // drop "[json.exception.parse_error.101] "
+                const std::string where = pendingPath();
+                if (ex.id == 406)  // out_of_range.406: a number beyond the double range
+                    throw ProblemError("field '" + where + "': must be a finite number (" + what + ")");
+                throw ProblemError("malformed JSON" + (where.empty() ? std::string() : " at '" + where + "'") +
+                                   ": " + what);
+            }
+
+        private:
+            struct Frame
+            {
+                bool array;
+                std::string key;
+                std::size_t count;
+            };
+
+            /** Counts a value as the next element of the array it is in. */
+            bool element()
+            {
+                if (!frames_.empty() && frames_.back().array)
+                    ++frames_.back().count;
+                return true;
+            }
+
+            /** Path of the value being read when the error struck. */
+            std::string pendingPath() const
+            {
+                // An enclosing array's open element is its last counted one; the innermost
+                // array's pending element has not been counted yet.
+                std::string path;
+                for (std::size_t i = 0; i < frames_.size(); ++i)
+                {
+                    const Frame &f = frames_[i];
+                    if (f.array)
+                        path += "[" + std::to_string(i + 1 == frames_.size() ? f.count : f.count - 1) + "]";
+                    else if (!f.key.empty())
+                        path += (path.empty() ? "" : ".") + f.key;
+                }
+                return path;
+            }
+
+            std::vector<Frame> frames_;
+        };
+
         /** A JSON value with its path in the document, for errors that name the field. */
         class Field
         {
@@ -343,18 +456,10 @@ namespace needleplan
     Problem parseProblem(const std::string &text, const std::string &origin)
     {
         json doc;
+        PathTrackingSax sax(doc);
         try
         {
-            doc = json::parse(text);
-        }
-        catch (const json::parse_error &e)
-        {
-            std::string what = e.what();
-            const auto colon = what.find("parse error");
-            throw ProblemError(origin + ": malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
-        }
-        try
-        {
+            json::sax_parse(text, &sax);
             return readDocument(doc);
         }
         catch (const ProblemError &e)

@@ -11,21 +11,18 @@ namespace needleplan
         /** One sentence saying why no plan exists, as specific as the data allow. */
         std::string infeasibilityReason(const Problem &problem)
         {
-            for (std::size_t t = 0; t < problem.targets.size(); ++t)
-            {
-                bool near = false;
-                for (std::size_t p = 0; p < problem.ports.size() && !near; ++p)
-                    near = (problem.targets[t] - problem.ports.port(p)).norm() <= 2.0 * problem.radius;
-                if (!near)
-                {
-                    std::ostringstream out;
-                    out << "target " << t + 1 << " is farther than 2R = " << 2.0 * problem.radius
-                        << " from every port, so no arc of the needle reaches it.";
-                    return out.str();
-                }
-            }
-            return "no port and target order admits the insertion pattern: for every first arc some target has no "
-                   "turning point, or every candidate path leaves the tissue or touches an obstacle.";
+            // Later targets are reached from turning points, so only the first arc must span
+            // port to target directly.
+            for (const Eigen::Vector3d &target : problem.targets)
+                for (std::size_t p = 0; p < problem.ports.size(); ++p)
+                    if ((target - problem.ports.port(p)).norm() <= 2.0 * problem.radius)
+                        return "no port and target order admits the insertion pattern: for every first arc some "
+                               "target has no turning point, or every candidate path leaves the tissue or touches "
+                               "an obstacle.";
+            std::ostringstream out;
+            out << "every target is farther than 2R = " << 2.0 * problem.radius
+                << " from every port, so no first arc of the needle reaches any of them.";
+            return out.str();
         }
     }  // namespace
 

@@ -44,6 +44,8 @@ namespace needleplan
     private:
         /** \brief Rotate along the current circle by a signed angle. */
         void advance(double angle, double radius);
+        /** \brief Restore |t| = |b| = 1 and t . b = 0 after round-off. */
+        void orthonormalize();
 
         Eigen::Vector3d position_;
         Eigen::Vector3d heading_;

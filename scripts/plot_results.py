@@ -1,0 +1,321 @@
+#!/usr/bin/python3
+"""Draw the pictures of a needleplan result, after the paper's Figs. 9, 10a and 10b.
+
+Usage:
+    /usr/bin/python3 scripts/plot_results.py --problem PROBLEM.json --plan PLAN.json
+                                             --map MAP.csv --out DIR
+
+Inputs are a problem file, the plan the CLI wrote for it (`needleplan plan ... -o PLAN.json`)
+and the damage-map CSV (`--map MAP.csv`), in the formats of FORMATS.md. Writes into DIR
+(created if missing):
+
+    min_damage_map.png   minimum tissue damage over the port grid, optimal port marked (Fig. 10a)
+    order_maps.png       one damage map per target order, on one colour scale (Fig. 9)
+    needle_path_3d.png   the plan's steps replayed as a 3-D needle path (Fig. 10b)
+
+Infeasible ports (empty CSV cells) are left as grey gaps. An infeasible plan still gives all
+three files: the maps (possibly empty) and a 3-D view of the targets titled with the reason.
+Needs only matplotlib and numpy.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+GAP_COLOUR = "0.85"
+ARC_SAMPLES_PER_RADIAN = 200
+
+
+# ---------------------------------------------------------------- input
+
+
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--problem", required=True, help="problem JSON file")
+    parser.add_argument("--plan", required=True, help="plan JSON file written by the CLI")
+    parser.add_argument("--map", required=True, help="damage map CSV written by the CLI")
+    parser.add_argument("--out", required=True, help="output directory for the PNGs")
+    return parser.parse_args()
+
+
+def load_json(path):
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def parse_cell(text):
+    """A CSV damage cell: a float, or NaN for an empty (infeasible) cell."""
+    return float(text) if text.strip() else math.nan
+
+
+def load_damage_map(path):
+    """Read the map CSV into x and y axes and a dict of (ny, nx) arrays keyed by column.
+
+    Keys are "min_damage" and the order labels ("1-2-3", ...) in CSV column order.
+    """
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        rows = list(reader)
+        columns = ["min_damage"] + [c for c in reader.fieldnames if c.startswith("order_")]
+    nx = max(int(r["ix"]) for r in rows) + 1
+    ny = max(int(r["iy"]) for r in rows) + 1
+    xs, ys = np.full(nx, math.nan), np.full(ny, math.nan)
+    grids = {c: np.full((ny, nx), math.nan) for c in columns}
+    for r in rows:
+        ix, iy = int(r["ix"]), int(r["iy"])
+        xs[ix], ys[iy] = float(r["x"]), float(r["y"])
+        for c in columns:
+            grids[c][iy, ix] = parse_cell(r[c])
+    return xs, ys, {c.removeprefix("order_"): g for c, g in grids.items()}
+
+
+def format_order(order):
+    """Target numbers as "2-1-3"."""
+    return "-".join(str(n) for n in order)
+
+
+# ---------------------------------------------------------------- damage maps
+
+
+def cell_edges(centres):
+    """Cell boundaries around evenly spaced centres (a single centre gets a unit-free width 1)."""
+    if len(centres) == 1:
+        return np.array([centres[0] - 0.5, centres[0] + 0.5])
+    half = (centres[1] - centres[0]) / 2
+    return np.concatenate([centres - half, [centres[-1] + half]])
+
+
+def colour_limits(grids):
+    """Shared (vmin, vmax) over all finite values, or None if there are none."""
+    values = np.concatenate([g[np.isfinite(g)] for g in grids])
+    if values.size == 0:
+        return None
+    return float(values.min()), float(values.max())
+
+
+def draw_map(ax, xs, ys, grid, limits):
+    """Draw one damage heat map on ax; return the mesh (None if the map is all empty)."""
+    ax.set_facecolor(GAP_COLOUR)
+    ax.set_xlim(cell_edges(xs)[[0, -1]])
+    ax.set_ylim(cell_edges(ys)[[0, -1]])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    if limits is None or not np.isfinite(grid).any():
+        ax.text(0.5, 0.5, "no feasible port", transform=ax.transAxes,
+                ha="center", va="center", fontsize=11)
+        return None
+    return ax.pcolormesh(cell_edges(xs), cell_edges(ys), np.ma.masked_invalid(grid),
+                         cmap="jet", vmin=limits[0], vmax=limits[1], shading="flat")
+
+
+def mark_optimum(ax, port, damage):
+    """Put an x on the optimal port and write its damage next to it."""
+    ax.plot(port[0], port[1], marker="x", color="white", markersize=14, markeredgewidth=4)
+    ax.plot(port[0], port[1], marker="x", color="black", markersize=12, markeredgewidth=2)
+    ax.annotate(f"optimum ({port[0]:.3g}, {port[1]:.3g})\ndamage {damage:.4f}",
+                xy=(port[0], port[1]), xytext=(12, 12), textcoords="offset points",
+                fontsize=9, bbox=dict(boxstyle="round", fc="white", alpha=0.85))
+
+
+def plot_min_damage(path, xs, ys, grids, plan):
+    fig, ax = plt.subplots(figsize=(6.4, 5.4))
+    mesh = draw_map(ax, xs, ys, grids["min_damage"], colour_limits([grids["min_damage"]]))
+    if mesh is not None:
+        fig.colorbar(mesh, ax=ax, label="tissue damage")
+    if plan.get("feasible"):
+        mark_optimum(ax, plan["port"], plan["tissue_damage"])
+        ax.set_title(f"Minimum tissue damage (best order {format_order(plan['order'])})")
+    else:
+        ax.set_title("Minimum tissue damage (no plan)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def grid_shape(count):
+    """Rows and columns of subplots for count maps: 1x1, 1x2, 2x2, 2x3, 3x3, ..."""
+    cols = min(count, 3) if count != 4 else 2
+    return math.ceil(count / cols), cols
+
+
+def plot_order_maps(path, xs, ys, grids):
+    orders = [k for k in grids if k != "min_damage"]
+    rows, cols = grid_shape(len(orders))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols + 1.4, 3.4 * rows + 0.6),
+                             squeeze=False, sharex=True, sharey=True, layout="constrained")
+    limits = colour_limits([grids[o] for o in orders])
+    meshes = [draw_map(ax, xs, ys, grids[o], limits) for ax, o in zip(axes.flat, orders)]
+    for ax, order in zip(axes.flat, orders):
+        ax.set_title(f"order {order}")
+        ax.label_outer()
+    for ax in axes.flat[len(orders):]:
+        ax.set_visible(False)
+    mesh = next((m for m in meshes if m is not None), None)
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, label="tissue damage", shrink=0.9)
+    fig.suptitle("Tissue damage per target order")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------- plan replay
+
+
+def move_along_arc(frame, radius, angle):
+    """The tip frame (p, t, b) after moving along its arc by angle (radians, negative = back)."""
+    p, t, b = frame
+    c, s = math.cos(angle), math.sin(angle)
+    centre = p + radius * b
+    return centre - radius * b * c + radius * t * s, t * c + b * s, b * c - t * s
+
+
+def spin(frame, angle_deg):
+    """The tip frame after turning the bevel by angle_deg about t (right-hand rule)."""
+    p, t, b = frame
+    theta = math.radians(angle_deg)
+    return p, t, b * math.cos(theta) + np.cross(t, b) * math.sin(theta)
+
+
+def sample_arc(frame, radius, length):
+    """Points along the arc from the tip frame over the signed length."""
+    angle = length / radius
+    count = max(2, int(abs(angle) * ARC_SAMPLES_PER_RADIAN) + 1)
+    return np.array([move_along_arc(frame, radius, a)[0] for a in np.linspace(0, angle, count)])
+
+
+def replay(plan):
+    """Replay the plan's steps; return the inserted arcs (point arrays) and the turning points."""
+    radius = plan["radius"]
+    frame = tuple(np.array(plan[k], dtype=float)
+                  for k in ("port", "insertion_direction", "bevel_direction"))
+    arcs, turns = [], []
+    for step in plan["steps"]:
+        if step["action"] == "spin":
+            frame = spin(frame, step["angle_deg"])
+            turns.append(frame[0])
+            continue
+        length = step["length"] if step["action"] == "insert" else -step["length"]
+        if step["action"] == "insert":
+            arcs.append(sample_arc(frame, radius, length))
+        frame = move_along_arc(frame, radius, length / radius)
+    return arcs, turns
+
+
+# ---------------------------------------------------------------- 3-D view
+
+
+def draw_box(ax, lo, hi):
+    """Wire outline of the axis-aligned box lo..hi."""
+    corners = [np.array([x, y, z]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+               for z in (lo[2], hi[2])]
+    for i, a in enumerate(corners):
+        for b in corners[i + 1:]:
+            if np.count_nonzero(a != b) == 1:
+                ax.plot(*zip(a, b), color="0.6", linewidth=0.8)
+
+
+def draw_sphere(ax, centre, radius):
+    u, v = np.mgrid[0:2 * np.pi:32j, 0:np.pi:16j]
+    ax.plot_surface(centre[0] + radius * np.cos(u) * np.sin(v),
+                    centre[1] + radius * np.sin(u) * np.sin(v),
+                    centre[2] + radius * np.cos(v),
+                    color="tab:gray", alpha=0.3, linewidth=0.3, edgecolor="0.4")
+
+
+def draw_targets(ax, targets):
+    ax.scatter(*np.array(targets).T, color="red", s=40, depthshade=False, label="targets")
+    for number, target in enumerate(targets, start=1):
+        ax.text(*target, f"  P{number}", color="darkred", fontsize=10, fontweight="bold")
+
+
+def draw_plan(ax, plan):
+    arcs, turns = replay(plan)
+    colours = plt.get_cmap("tab10").colors
+    for i, (arc, target) in enumerate(zip(arcs, insert_targets(plan))):
+        ax.plot(*arc.T, color=colours[i % len(colours)], linewidth=2.2,
+                label=f"insertion {i + 1} (to P{target})")
+    port = plan["port"]
+    ax.scatter(*port, marker="x", color="black", s=70, depthshade=False, label="port")
+    if turns:
+        ax.scatter(*np.array(turns).T, marker="o", facecolors="none", edgecolors="black",
+                   s=60, depthshade=False, label="turning points")
+    return arcs
+
+
+def insert_targets(plan):
+    return [s.get("reaches_target", "?") for s in plan["steps"] if s["action"] == "insert"]
+
+
+def set_equal_aspect(ax, points):
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    pad = 0.05 * max(hi - lo)
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_zlim(lo[2] - pad, hi[2] + pad)
+    ax.set_box_aspect(hi - lo + 2 * pad)
+
+
+def scene_points(problem, arcs):
+    """Every point the view must contain: targets, path, tissue box and sphere extents."""
+    points = [np.array(problem["targets"], dtype=float)] + arcs
+    if "tissue" in problem:
+        points.append(np.array([problem["tissue"]["min"], problem["tissue"]["max"]], dtype=float))
+    for obstacle in spheres(problem):
+        centre, r = np.array(obstacle["center"]), obstacle["radius"]
+        points.append(np.array([centre - r, centre + r]))
+    return np.concatenate(points)
+
+
+def spheres(problem):
+    return [o for o in problem.get("obstacles", []) if o.get("type") == "sphere"]
+
+
+def plot_path_3d(path, problem, plan):
+    fig = plt.figure(figsize=(7.0, 8.0))
+    ax = fig.add_subplot(projection="3d")
+    if "tissue" in problem:
+        draw_box(ax, problem["tissue"]["min"], problem["tissue"]["max"])
+    for obstacle in spheres(problem):
+        draw_sphere(ax, obstacle["center"], obstacle["radius"])
+    draw_targets(ax, problem["targets"])
+    if plan.get("feasible"):
+        arcs = draw_plan(ax, plan)
+        ax.set_title(f"Needle path, order {format_order(plan['order'])}, "
+                     f"tissue damage {plan['tissue_damage']:.4f}")
+    else:
+        arcs = []
+        ax.set_title(f"No feasible plan: {plan.get('reason', 'no reason given')}", wrap=True)
+    set_equal_aspect(ax, scene_points(problem, arcs))
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    ax.view_init(elev=20, azim=-60)
+    ax.legend(loc="upper left", fontsize=8)
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------- main
+
+
+def main():
+    args = parse_args()
+    problem, plan = load_json(args.problem), load_json(args.plan)
+    xs, ys, grids = load_damage_map(args.map)
+    os.makedirs(args.out, exist_ok=True)
+    plot_min_damage(os.path.join(args.out, "min_damage_map.png"), xs, ys, grids, plan)
+    plot_order_maps(os.path.join(args.out, "order_maps.png"), xs, ys, grids)
+    plot_path_3d(os.path.join(args.out, "needle_path_3d.png"), problem, plan)
+
+
+if __name__ == "__main__":
+    main()

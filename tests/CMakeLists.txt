@@ -1,0 +1,37 @@
+find_package(GTest REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+include(GoogleTest)
+
+# The independent replay every accepted plan goes through: its own kinematics (Eigen
+# AngleAxis rotations), its own reading of the plan and problem JSON; it shares no code
+# with the library.
+add_library(needleplan_replay STATIC support/Replay.cpp)
+target_include_directories(needleplan_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(needleplan_replay PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+set(NEEDLEPLAN_TEST_DEFINITIONS
+  NEEDLEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  NEEDLEPLAN_CLI="$<TARGET_FILE:needleplan_cli>")
+
+function(needleplan_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE needleplan_core needleplan_replay GTest::gtest_main Boost::boost
+    nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE ${NEEDLEPLAN_TEST_DEFINITIONS})
+  add_dependencies(${name} needleplan_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.cpp geometry/TurningPointTest.cpp
+  geometry/ReachabilityToriTest.cpp)
+needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp)
+needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CliTest.cpp) # TEMP until the battery lands
+  needleplan_test(test_cli cli/CliTest.cpp)
+endif()
+
+# The pictures: the CLI's files rendered by the plotting script with Debian's matplotlib.
+add_test(NAME plots_example1
+  COMMAND ${CMAKE_COMMAND} -E env PYTHONNOUSERSITE=1
+    /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/plots/check_plots.sh $<TARGET_FILE:needleplan_cli> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/plots)

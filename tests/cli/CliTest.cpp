@@ -1,0 +1,780 @@
+// The command-line tool as a user runs it: problem files in, exit codes, stderr lines, plan and
+// damage-map files out (FORMATS.md, and the CLI contract in the README).
+//
+// Every case writes its problem to a fresh file under the system temp directory, runs the real
+// binary (NEEDLEPLAN_CLI) through the shell with stdout and stderr captured to separate files,
+// and checks what came back.
+#include "support/Replay.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#ifndef NEEDLEPLAN_CLI
+#error "NEEDLEPLAN_CLI must name the needleplan binary"
+#endif
+#ifndef NEEDLEPLAN_SOURCE_DIR
+#error "NEEDLEPLAN_SOURCE_DIR must name the repository root"
+#endif
+
+namespace
+{
+    namespace fs = std::filesystem;
+    using nlohmann::json;
+
+    // ---------------------------------------------------------------------------------------
+    // Scratch files
+    // ---------------------------------------------------------------------------------------
+
+    /** This process's scratch directory: removed at the end if every test passed. */
+    const fs::path &scratchDir()
+    {
+        static const fs::path dir = [] {
+            std::random_device rd;
+            const fs::path d = fs::temp_directory_path() /
+                               ("needleplan-clitest-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
+            fs::create_directories(d);
+            return d;
+        }();
+        return dir;
+    }
+
+    class ScratchCleanup : public ::testing::Environment
+    {
+    public:
+        void TearDown() override
+        {
+            if (::testing::UnitTest::GetInstance()->Passed())
+            {
+                std::error_code ignored;
+                fs::remove_all(scratchDir(), ignored);
+            }
+            else
+                std::cerr << "CliTest: scratch files kept in " << scratchDir() << "\n";
+        }
+    };
+    [[maybe_unused]] ::testing::Environment *const kScratchCleanup =
+        ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+    /** A path no earlier call returned: the current test's name, a counter and \e suffix. */
+    fs::path freshPath(const std::string &suffix)
+    {
+        static std::atomic<int> counter{0};
+        std::string test = "outside-test";
+        if (const auto *info = ::testing::UnitTest::GetInstance()->current_test_info())
+            test = std::string(info->test_suite_name()) + "." + info->name();
+        for (char &c : test)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.')
+                c = '_';
+        return scratchDir() / (std::to_string(++counter) + "-" + test + "-" + suffix);
+    }
+
+    void writeFile(const fs::path &path, const std::string &text)
+    {
+        std::ofstream out(path, std::ios::binary);
+        out << text;
+        if (!out)
+            throw std::runtime_error("cannot write " + path.string());
+    }
+
+    /** The whole file, or nothing if it does not exist. */
+    std::optional<std::string> readFile(const fs::path &path)
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in)
+            return std::nullopt;
+        std::ostringstream text;
+        text << in.rdbuf();
+        return text.str();
+    }
+
+    /** A problem text in a fresh .json file. */
+    fs::path writeProblem(const std::string &text)
+    {
+        const fs::path path = freshPath("problem.json");
+        writeFile(path, text);
+        return path;
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Running the CLI
+    // ---------------------------------------------------------------------------------------
+
+    struct CliRun
+    {
+        int exitCode{-1};  // the process's exit status; 128 + signal if it was killed
+        std::string out;   // stdout
+        std::string err;   // stderr
+        std::string command;
+    };
+
+    std::string shellQuote(const std::string &s)
+    {
+        std::string q = "'";
+        for (char c : s)
+            q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return q + "'";
+    }
+
+    CliRun runCli(const std::vector<std::string> &args)
+    {
+        const fs::path outPath = freshPath("stdout.txt");
+        const fs::path errPath = freshPath("stderr.txt");
+        CliRun run;
+        run.command = shellQuote(NEEDLEPLAN_CLI);
+        for (const std::string &a : args)
+            run.command += " " + shellQuote(a);
+        const std::string shell =
+            run.command + " </dev/null >" + shellQuote(outPath.string()) + " 2>" + shellQuote(errPath.string());
+        const int status = std::system(shell.c_str());
+        if (status != -1 && WIFEXITED(status))
+            run.exitCode = WEXITSTATUS(status);
+        else if (status != -1 && WIFSIGNALED(status))
+            run.exitCode = 128 + WTERMSIG(status);
+        run.out = readFile(outPath).value_or("");
+        run.err = readFile(errPath).value_or("");
+        return run;
+    }
+
+    /** The run, for failure messages. */
+    std::string describe(const CliRun &run)
+    {
+        return "command: " + run.command + "\nexit code: " + std::to_string(run.exitCode) + "\n--- stdout ---\n" +
+               run.out + "--- stderr ---\n" + run.err + "--------------";
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Checks on what came back
+    // ---------------------------------------------------------------------------------------
+
+    /** True if \e text has a word "nan", "inf" or "infinity" (any case, any sign), as printed for a
+        non-finite double by iostreams, printf or JSON writers. Words such as "infeasible" do not
+        count. */
+    bool hasNonFinite(const std::string &text)
+    {
+        std::string word;
+        auto bad = [&word] { return word == "nan" || word == "inf" || word == "infinity"; };
+        for (char c : text)
+        {
+            if (std::isalpha(static_cast<unsigned char>(c)))
+                word += char(std::tolower(static_cast<unsigned char>(c)));
+            else
+            {
+                if (bad())
+                    return true;
+                word.clear();
+            }
+        }
+        return bad();
+    }
+
+    std::size_t countNewlines(const std::string &text)
+    {
+        return std::size_t(std::count(text.begin(), text.end(), '\n'));
+    }
+
+    std::string toLower(std::string s)
+    {
+        for (char &c : s)
+            c = char(std::tolower(static_cast<unsigned char>(c)));
+        return s;
+    }
+
+    /** Expects \e err to be exactly one line ending in one newline. */
+    void expectOneLine(const std::string &err, const std::string &context)
+    {
+        EXPECT_EQ(countNewlines(err), 1u) << "stderr must be exactly one line\n" << context;
+        EXPECT_TRUE(!err.empty() && err.back() == '\n') << "stderr must end in a newline\n" << context;
+    }
+
+    std::optional<json> parseJson(const std::string &text)
+    {
+        json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+        if (doc.is_discarded())
+            return std::nullopt;
+        return doc;
+    }
+
+    /** Every number in \e doc is finite and nothing is null (a JSON writer dumps NaN as null). */
+    void expectAllFinite(const json &doc, const std::string &path = "plan")
+    {
+        if (doc.is_null())
+            ADD_FAILURE() << path << " is null (a NaN or infinity written as JSON?)";
+        else if (doc.is_number_float())
+            EXPECT_TRUE(std::isfinite(doc.get<double>())) << path << " = " << doc.get<double>();
+        else if (doc.is_array())
+            for (std::size_t i = 0; i < doc.size(); ++i)
+                expectAllFinite(doc[i], path + "[" + std::to_string(i) + "]");
+        else if (doc.is_object())
+            for (const auto &item : doc.items())
+                expectAllFinite(item.value(), path + "." + item.key());
+    }
+
+    std::vector<std::string> splitLines(const std::string &text)
+    {
+        std::vector<std::string> lines;
+        std::istringstream in(text);
+        for (std::string line; std::getline(in, line);)
+            lines.push_back(line);
+        return lines;
+    }
+
+    std::vector<std::string> splitCells(const std::string &line)
+    {
+        std::vector<std::string> cells;
+        std::string cell;
+        std::istringstream in(line);
+        while (std::getline(in, cell, ','))
+            cells.push_back(cell);
+        if (!line.empty() && line.back() == ',')
+            cells.emplace_back();
+        return cells;
+    }
+
+    /** A damage map CSV: the FORMATS/README header, one row per port, every numeric cell a finite
+        number or empty. Returns the data rows, split into cells. */
+    std::vector<std::vector<std::string>> checkMapCsv(const std::string &csv, std::size_t ports)
+    {
+        EXPECT_FALSE(hasNonFinite(csv)) << "map CSV:\n" << csv;
+        const std::vector<std::string> lines = splitLines(csv);
+        EXPECT_EQ(lines.size(), ports + 1) << "a header and one row per port expected:\n" << csv;
+        if (lines.empty())
+            return {};
+        const std::vector<std::string> header = splitCells(lines[0]);
+        EXPECT_GE(header.size(), 7u) << lines[0];
+        EXPECT_EQ(lines[0].rfind("ix,iy,x,y,min_damage,best_order,order_", 0), 0u) << lines[0];
+        std::vector<std::vector<std::string>> rows;
+        for (std::size_t r = 1; r < lines.size(); ++r)
+        {
+            std::vector<std::string> cells = splitCells(lines[r]);
+            EXPECT_EQ(cells.size(), header.size()) << "row " << r << ": " << lines[r];
+            for (std::size_t c = 0; c < cells.size(); ++c)
+            {
+                if (c == 5 || cells[c].empty())  // best_order is a label, not a number
+                    continue;
+                char *end = nullptr;
+                const double v = std::strtod(cells[c].c_str(), &end);
+                EXPECT_TRUE(end != cells[c].c_str() && *end == '\0' && std::isfinite(v))
+                    << "row " << r << ", column " << c << ": '" << cells[c] << "'";
+            }
+            rows.push_back(std::move(cells));
+        }
+        return rows;
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Problem texts
+    // ---------------------------------------------------------------------------------------
+
+    /** A problem document as (key, raw JSON value text) members, written in order. It starts as a
+        small valid problem (the paper's Example 1 targets on a 5 x 5 port grid) that the cases
+        change one member at a time. */
+    class ProblemText
+    {
+    public:
+        ProblemText()
+            : members_{{"needle", R"({"radius": 1.5})"},
+                       {"targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 1.4], [0.1, 0.5, 1.6]])"},
+                       {"ports", R"({"x": [0.0, 1.0], "y": [0.0, 1.0], "z": 0.0, "grid": [5, 5]})"},
+                       {"search", R"({"rotation_samples": 36})"}}
+        {
+        }
+
+        /** Replaces the member \e key, or appends it. */
+        ProblemText &set(const std::string &key, const std::string &rawValue)
+        {
+            for (auto &m : members_)
+                if (m.first == key)
+                {
+                    m.second = rawValue;
+                    return *this;
+                }
+            members_.emplace_back(key, rawValue);
+            return *this;
+        }
+
+        ProblemText &drop(const std::string &key)
+        {
+            members_.erase(std::remove_if(members_.begin(), members_.end(),
+                                          [&key](const auto &m) { return m.first == key; }),
+                           members_.end());
+            return *this;
+        }
+
+        std::string str() const
+        {
+            std::string text = "{\n";
+            for (std::size_t i = 0; i < members_.size(); ++i)
+                text += "  \"" + members_[i].first + "\": " + members_[i].second +
+                        (i + 1 < members_.size() ? ",\n" : "\n");
+            return text + "}\n";
+        }
+
+        operator std::string() const
+        {
+            return str();
+        }
+
+    private:
+        std::vector<std::pair<std::string, std::string>> members_;
+    };
+
+    ProblemText valid()
+    {
+        return {};
+    }
+
+    ProblemText with(const std::string &key, const std::string &rawValue)
+    {
+        return valid().set(key, rawValue);
+    }
+
+    ProblemText without(const std::string &key)
+    {
+        return valid().drop(key);
+    }
+
+    const char *const kTissue = R"({"min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 2.0]})";
+    const char *const kSphere = R"({"type": "sphere", "center": [0.25, 0.25, 0.25], "radius": 0.15})";
+
+    /** The valid Example 1 problem the plan and determinism tests solve. */
+    std::string example1Small()
+    {
+        return with("tissue", kTissue);
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // The bad-input battery
+    // ---------------------------------------------------------------------------------------
+
+    struct BadInputCase
+    {
+        std::string name;     // the test's name
+        std::string problem;  // the problem file's text
+        std::string expect;   // what the single stderr line must contain (names the field)
+
+        friend void PrintTo(const BadInputCase &c, std::ostream *os)
+        {
+            *os << c.name;
+        }
+    };
+
+    std::vector<BadInputCase> badInputCases()
+    {
+        const std::string p = valid();
+        return {
+            // Malformed JSON: the line names the file and says so.
+            {"TruncatedJson", p.substr(0, p.find("[0.4")), "malformed JSON"},
+            {"TrailingComma", with("search", R"({"rotation_samples": 36,})"), "malformed JSON"},
+            {"EmptyFile", "", "malformed JSON"},
+            {"NotJsonAtAll", "needle radius 1.5\n", "malformed JSON"},
+            {"TopLevelNotAnObject", "[1.5, [[0.3, 0.65, 1.5]]]\n", "malformed JSON"},
+
+            // Missing required fields.
+            {"MissingNeedle", without("needle"), "missing field 'needle'"},
+            {"MissingNeedleRadius", with("needle", "{}"), "missing field 'needle.radius'"},
+            {"MissingTargets", without("targets"), "missing field 'targets'"},
+            {"MissingPorts", without("ports"), "missing field 'ports'"},
+            {"MissingPortsX", with("ports", R"({"y": [0.0, 1.0], "z": 0.0, "grid": [5, 5]})"), "missing field 'ports.x'"},
+            {"MissingPortsGrid", with("ports", R"({"x": [0.0, 1.0], "y": [0.0, 1.0], "z": 0.0})"),
+             "missing field 'ports.grid'"},
+            {"MissingSearch", without("search"), "missing field 'search'"},
+            {"MissingRotationSamples", with("search", R"({"reachability_filter": true})"),
+             "missing field 'search.rotation_samples'"},
+            {"MissingObstacleType", with("obstacles", R"([{"center": [0.5, 0.5, 0.5], "radius": 0.1}])"),
+             "missing field 'obstacles[0].type'"},
+            {"MissingTissueMax", with("tissue", R"({"min": [0.0, 0.0, 0.0]})"), "missing field 'tissue.max'"},
+
+            // Unknown fields: a typo never passes silently.
+            {"UnknownTopLevelField", with("obstacle", "[]"), "unknown field 'obstacle'"},
+            {"TypoInNeedleRadius", with("needle", R"({"radus": 1.5})"), "unknown field 'needle.radus'"},
+            {"UnknownFieldInPorts", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [5, 5], "nz": 1})"),
+             "unknown field 'ports.nz'"},
+            {"UnknownFieldInSearch", with("search", R"({"rotation_samples": 36, "reachability": false})"),
+             "unknown field 'search.reachability'"},
+            {"UnknownFieldInSphere",
+             with("obstacles", R"([{"type": "sphere", "centre": [0.5, 0.5, 0.5], "radius": 0.1}])"),
+             "unknown field 'obstacles[0].centre'"},
+            {"UnknownFieldInTissue", with("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 2], "margin": 0.1})"),
+             "unknown field 'tissue.margin'"},
+            {"UnknownFieldInReference", with("reference", R"({"source": "paper", "publisher": "IEEE"})"),
+             "unknown field 'reference.publisher'"},
+            {"UnknownFieldWithNewlineInName", with("needle", R"({"radius": 1.5, "rad\nius": 1.5})"),
+             "unknown field 'needle.rad"},
+
+            // Wrong types.
+            {"RadiusString", with("needle", R"({"radius": "1.5"})"), "field 'needle.radius'"},
+            {"RadiusBool", with("needle", R"({"radius": true})"), "field 'needle.radius'"},
+            {"RadiusNull", with("needle", R"({"radius": null})"), "field 'needle.radius'"},
+            {"NeedleNotAnObject", with("needle", "1.5"), "field 'needle'"},
+            {"TargetsNotAnArray", with("targets", R"({"first": [0.3, 0.65, 1.5]})"), "field 'targets'"},
+            {"TargetWithTwoCoordinates", with("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3]])"), "field 'targets[1]"},
+            {"TargetWithFourCoordinates", with("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 1.4, 1.0]])"),
+             "field 'targets[1]"},
+            {"TargetCoordinateString", with("targets", R"([[0.3, "0.65", 1.5]])"), "field 'targets[0]"},
+            {"PortsZString", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": "0", "grid": [5, 5]})"),
+             "field 'ports.z'"},
+            {"GridOfFloats", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [41.5, 41]})"),
+             "field 'ports.grid[0]'"},
+            {"GridWithOneEntry", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [5]})"),
+             "field 'ports.grid'"},
+            {"RotationSamplesFloat", with("search", R"({"rotation_samples": 36.5})"),
+             "field 'search.rotation_samples'"},
+            {"ReachabilityFilterString", with("search", R"({"rotation_samples": 36, "reachability_filter": "yes"})"),
+             "field 'search.reachability_filter'"},
+            {"ReachabilityFilterNumber", with("search", R"({"rotation_samples": 36, "reachability_filter": 1})"),
+             "field 'search.reachability_filter'"},
+            {"ObstaclesNotAnArray", with("obstacles", kSphere), "field 'obstacles'"},
+            {"ReferenceTissueDamageString", with("reference", R"({"tissue_damage": "3.04"})"),
+             "field 'reference.tissue_damage'"},
+
+            // Numbers a double cannot hold.
+            {"RadiusOverflowsToInfinity", with("needle", R"({"radius": 1e999})"), "field 'needle.radius'"},
+            {"TargetCoordinateOverflows", with("targets", R"([[0.3, 0.65, -1e999]])"), "field 'targets[0]"},
+
+            // Values out of range.
+            {"RadiusZero", with("needle", R"({"radius": 0})"), "field 'needle.radius'"},
+            {"RadiusNegative", with("needle", R"({"radius": -1.5})"), "field 'needle.radius'"},
+            {"TargetsEmpty", with("targets", "[]"), "field 'targets'"},
+            {"CoincidentTargets", with("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 1.4], [0.3, 0.65, 1.5]])"),
+             "field 'targets[2]"},
+            {"TargetOutsideTissue",
+             valid().set("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 2.5]])").set("tissue", kTissue),
+             "field 'targets[1]"},
+            {"TargetOnSkinPlane", with("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 0.0]])"), "field 'targets[1]"},
+            {"TargetBelowSkin", with("targets", R"([[0.3, 0.65, -0.5]])"), "field 'targets[0]"},
+            {"PortRangeInverted", with("ports", R"({"x": [1.0, 0.0], "y": [0, 1], "z": 0, "grid": [5, 5]})"),
+             "field 'ports.x'"},
+            {"EmptyPortRangeWithManyPorts", with("ports", R"({"x": [0.5, 0.5], "y": [0, 1], "z": 0, "grid": [5, 5]})"),
+             "field 'ports.grid[0]'"},
+            {"CountOneWithWideRange", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [5, 1]})"),
+             "field 'ports.grid[1]'"},
+            {"GridCountZero", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [0, 5]})"),
+             "field 'ports.grid[0]'"},
+            {"TooManyPorts", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [1001, 1000]})"),
+             "field 'ports.grid'"},
+            {"RotationSamplesZero", with("search", R"({"rotation_samples": 0})"), "field 'search.rotation_samples'"},
+            {"RotationSamplesNegative", with("search", R"({"rotation_samples": -36})"),
+             "field 'search.rotation_samples'"},
+            {"SearchTooLarge",
+             valid()
+                 .set("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [1000, 1000]})")
+                 .set("search", R"({"rotation_samples": 1000})"),
+             "field 'search.rotation_samples'"},
+
+            // Obstacles and the tissue box.
+            {"SphereNegativeRadius",
+             with("obstacles", R"([{"type": "sphere", "center": [0.25, 0.25, 0.25], "radius": -0.15}])"),
+             "field 'obstacles[0].radius'"},
+            {"TargetInsideSphere",
+             with("obstacles", R"([{"type": "sphere", "center": [0.4, 0.3, 1.4], "radius": 0.05}])"),
+             "field 'targets[1]"},
+            {"UnknownObstacleType", with("obstacles", R"([{"type": "cylinder", "radius": 0.1}])"),
+             "field 'obstacles[0].type'"},
+            {"BoxObstacle",
+             with("obstacles", R"([{"type": "box", "min": [0.1, 0.1, 0.1], "max": [0.2, 0.2, 0.2]}])"),
+             "field 'obstacles[0].type'"},
+            {"MeshObstacleAfterASphere",
+             with("obstacles", std::string("[") + kSphere + R"(, {"type": "mesh", "file": "liver.stl"}])"),
+             "field 'obstacles[1].type'"},
+            {"TissueMinNotBelowMax", with("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 0]})"), "field 'tissue'"},
+
+            // The display-only reference block is still checked.
+            {"ReferenceOrderNotATargetNumber", with("reference", R"({"order": [1e300, 1, 3]})"),
+             "field 'reference.order[0]'"},
+        };
+    }
+
+    class BadInput : public ::testing::TestWithParam<BadInputCase>
+    {
+    };
+
+    TEST_P(BadInput, OneLineNamingTheFieldAndExitOne)
+    {
+        const BadInputCase &c = GetParam();
+        const fs::path problem = writeProblem(c.problem);
+        const fs::path plan = freshPath("plan.json");
+        const fs::path map = freshPath("map.csv");
+        const CliRun run = runCli({"plan", problem.string(), "-o", plan.string(), "--map", map.string()});
+        const std::string context = "problem text:\n" + c.problem + "\n" + describe(run);
+
+        EXPECT_EQ(run.exitCode, 1) << context;
+        expectOneLine(run.err, context);
+        const std::string prefix = "needleplan: error: " + problem.string() + ": ";
+        EXPECT_EQ(run.err.rfind(prefix, 0), 0u) << "the line must start with '" << prefix << "'\n" << context;
+        EXPECT_NE(run.err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in stderr\n"
+                                                             << context;
+        EXPECT_FALSE(hasNonFinite(run.out)) << context;
+        EXPECT_FALSE(hasNonFinite(run.err)) << context;
+        if (const auto text = readFile(plan))
+        {
+            EXPECT_FALSE(hasNonFinite(*text)) << "plan file:\n" << *text << "\n" << context;
+        }
+        if (const auto text = readFile(map))
+        {
+            EXPECT_FALSE(hasNonFinite(*text)) << "map file:\n" << *text << "\n" << context;
+        }
+    }
+
+    INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(badInputCases()),
+                             [](const ::testing::TestParamInfo<BadInputCase> &info) { return info.param.name; });
+
+    // ---------------------------------------------------------------------------------------
+    // Usage errors
+    // ---------------------------------------------------------------------------------------
+
+    struct UsageCase
+    {
+        std::string name;
+        std::vector<std::string> args;  // "{problem}" stands for a valid problem file, "{missing}" for none
+        std::string expect;             // what stderr must contain ("{missing}" likewise)
+
+        friend void PrintTo(const UsageCase &c, std::ostream *os)
+        {
+            *os << c.name;
+        }
+    };
+
+    class UsageError : public ::testing::TestWithParam<UsageCase>
+    {
+    };
+
+    TEST_P(UsageError, ExitOneWithAMessageOnStderr)
+    {
+        const UsageCase &c = GetParam();
+        const std::string problem = writeProblem(example1Small()).string();
+        const std::string missing = (scratchDir() / "no-such-dir" / "problem.json").string();
+        auto substitute = [&](std::string s) {
+            if (s == "{problem}")
+                return problem;
+            const auto at = s.find("{missing}");
+            return at == std::string::npos ? s : s.replace(at, 9, missing);
+        };
+        std::vector<std::string> args;
+        for (const std::string &a : c.args)
+            args.push_back(substitute(a));
+        const std::string expect = substitute(c.expect);
+
+        const CliRun run = runCli(args);
+        EXPECT_EQ(run.exitCode, 1) << describe(run);
+        EXPECT_NE(run.err.find(expect), std::string::npos) << "expected '" << expect << "' in stderr\n" << describe(run);
+        EXPECT_TRUE(run.out.empty()) << "a usage error writes nothing on stdout\n" << describe(run);
+    }
+
+    INSTANTIATE_TEST_SUITE_P(
+        Cli, UsageError,
+        ::testing::Values(UsageCase{"NoArguments", {}, "usage: needleplan plan"},
+                          UsageCase{"UnknownCommand", {"solve", "{problem}"}, "unknown command 'solve'"},
+                          UsageCase{"MissingProblemPath", {"plan"}, "problem file"},
+                          UsageCase{"NonexistentProblemFile", {"plan", "{missing}"}, "{missing}"},
+                          UsageCase{"NegativeThreads", {"plan", "{problem}", "--threads", "-1"}, "--threads"},
+                          UsageCase{"NonNumericThreads", {"plan", "{problem}", "--threads", "abc"}, "--threads"}),
+        [](const ::testing::TestParamInfo<UsageCase> &info) { return info.param.name; });
+
+    // ---------------------------------------------------------------------------------------
+    // A valid problem with no plan
+    // ---------------------------------------------------------------------------------------
+
+    TEST(CliInfeasible, ExitTwoWithAReasonAndAnEmptyMap)
+    {
+        // R = 0.1: the target at z = 5 is farther than 2R from every port of a 3 x 3 grid.
+        const fs::path problem = writeProblem(valid()
+                                                  .set("needle", R"({"radius": 0.1})")
+                                                  .set("targets", R"([[0.5, 0.5, 5.0]])")
+                                                  .set("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [3, 3]})")
+                                                  .set("search", R"({"rotation_samples": 8})"));
+        const fs::path plan = freshPath("plan.json");
+        const fs::path map = freshPath("map.csv");
+        const CliRun run = runCli({"plan", problem.string(), "-o", plan.string(), "--map", map.string()});
+
+        EXPECT_EQ(run.exitCode, 2) << describe(run);
+        EXPECT_NE(toLower(run.out).find("no plan"), std::string::npos) << describe(run);
+        EXPECT_FALSE(hasNonFinite(run.out)) << describe(run);
+
+        const auto planText = readFile(plan);
+        ASSERT_TRUE(planText) << "no plan file written\n" << describe(run);
+        const auto doc = parseJson(*planText);
+        ASSERT_TRUE(doc) << "the plan file is not JSON:\n" << *planText;
+        ASSERT_TRUE(doc->is_object()) << *planText;
+        EXPECT_EQ(doc->value("feasible", true), false) << *planText;
+        ASSERT_TRUE(doc->contains("reason") && (*doc)["reason"].is_string()) << *planText;
+        EXPECT_FALSE((*doc)["reason"].get<std::string>().empty()) << *planText;
+        EXPECT_FALSE(hasNonFinite(*planText)) << *planText;
+
+        const auto mapText = readFile(map);
+        ASSERT_TRUE(mapText) << "no map file written\n" << describe(run);
+        for (const auto &row : checkMapCsv(*mapText, 9))
+            for (std::size_t c = 4; c < row.size(); ++c)
+                EXPECT_TRUE(row[c].empty()) << "no damage can be reached, yet a cell holds '" << row[c] << "'";
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // A valid problem with a plan
+    // ---------------------------------------------------------------------------------------
+
+    /** Runs the CLI on \e problem with the given extra arguments, writing a plan and a map. */
+    struct SolvedFiles
+    {
+        CliRun run;
+        fs::path plan, map;
+    };
+
+    SolvedFiles solve(const fs::path &problem, const std::vector<std::string> &extra)
+    {
+        SolvedFiles s;
+        s.plan = freshPath("plan.json");
+        s.map = freshPath("map.csv");
+        std::vector<std::string> args{"plan", problem.string(), "-o", s.plan.string(), "--map", s.map.string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        s.run = runCli(args);
+        return s;
+    }
+
+    TEST(CliPlan, Example1SmallGridGivesAFinitePlanThatReplays)
+    {
+        const fs::path problem = writeProblem(example1Small());
+        const SolvedFiles s = solve(problem, {"--quiet"});
+
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        EXPECT_TRUE(s.run.err.empty()) << "--quiet: nothing on stderr\n" << describe(s.run);
+        EXPECT_FALSE(hasNonFinite(s.run.out)) << describe(s.run);
+
+        const auto planText = readFile(s.plan);
+        ASSERT_TRUE(planText) << "no plan file written\n" << describe(s.run);
+        const auto doc = parseJson(*planText);
+        ASSERT_TRUE(doc) << "the plan file is not JSON:\n" << *planText;
+        ASSERT_TRUE(doc->is_object()) << *planText;
+        EXPECT_EQ(doc->value("feasible", false), true) << *planText;
+        for (const char *key : {"radius", "port", "insertion_direction", "bevel_direction", "order", "steps",
+                                "tissue_damage", "retraction_length", "turns", "punctures"})
+            EXPECT_TRUE(doc->contains(key)) << "missing '" << key << "':\n" << *planText;
+        expectAllFinite(*doc);
+        EXPECT_FALSE(hasNonFinite(*planText)) << *planText;
+        if (doc->contains("order") && (*doc)["order"].is_array())
+        {
+            std::vector<int> order;
+            for (const json &t : (*doc)["order"])
+                order.push_back(t.is_number_integer() ? t.get<int>() : 0);
+            std::sort(order.begin(), order.end());
+            EXPECT_EQ(order, (std::vector<int>{1, 2, 3})) << "order must be a permutation of the targets";
+        }
+
+        const auto mapText = readFile(s.map);
+        ASSERT_TRUE(mapText) << "no map file written\n" << describe(s.run);
+        checkMapCsv(*mapText, 25);
+
+        const replay::World world = replay::worldFromProblemFile(problem.string());
+        const replay::Report report = replay::replayPlanFile(s.plan.string(), world);
+        EXPECT_TRUE(report.ok) << report.summary();
+    }
+
+    TEST(CliPlan, ThreadCountDoesNotChangeTheFiles)
+    {
+        const fs::path problem = writeProblem(example1Small());
+        const SolvedFiles one = solve(problem, {"--threads", "1", "--quiet"});
+        const SolvedFiles two = solve(problem, {"--threads", "2", "--quiet"});
+        ASSERT_EQ(one.run.exitCode, 0) << describe(one.run);
+        ASSERT_EQ(two.run.exitCode, 0) << describe(two.run);
+
+        const auto planOne = readFile(one.plan), planTwo = readFile(two.plan);
+        const auto mapOne = readFile(one.map), mapTwo = readFile(two.map);
+        ASSERT_TRUE(planOne && planTwo && mapOne && mapTwo) << "a plan or map file is missing";
+        EXPECT_EQ(*planOne, *planTwo) << "the plan files differ between --threads 1 and --threads 2";
+        EXPECT_EQ(*mapOne, *mapTwo) << "the map files differ between --threads 1 and --threads 2";
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Extreme but finite inputs: a plan, no plan, or an input error, never a NaN or infinity
+    // ---------------------------------------------------------------------------------------
+
+    struct ExtremeCase
+    {
+        std::string name;
+        std::string problem;
+        std::string fieldIfRejected;  // an input error must name this field
+
+        friend void PrintTo(const ExtremeCase &c, std::ostream *os)
+        {
+            *os << c.name;
+        }
+    };
+
+    class ExtremeInput : public ::testing::TestWithParam<ExtremeCase>
+    {
+    };
+
+    TEST_P(ExtremeInput, CleanOutcome)
+    {
+        const ExtremeCase &c = GetParam();
+        const fs::path problem = writeProblem(c.problem);
+        const SolvedFiles s = solve(problem, {"--quiet"});
+        const std::string context = "problem text:\n" + c.problem + "\n" + describe(s.run);
+
+        EXPECT_FALSE(hasNonFinite(s.run.out)) << "stdout shows a NaN or infinity\n" << context;
+        EXPECT_FALSE(hasNonFinite(s.run.err)) << context;
+        switch (s.run.exitCode)
+        {
+            case 0:
+            case 2:
+            {
+                EXPECT_TRUE(s.run.err.empty()) << context;
+                const auto planText = readFile(s.plan);
+                ASSERT_TRUE(planText) << context;
+                const auto doc = parseJson(*planText);
+                ASSERT_TRUE(doc) << *planText;
+                expectAllFinite(*doc);
+                const auto mapText = readFile(s.map);
+                ASSERT_TRUE(mapText) << context;
+                EXPECT_FALSE(hasNonFinite(*mapText)) << "map file:\n" << *mapText;
+                if (s.run.exitCode == 0)
+                {
+                    const replay::Report report =
+                        replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+                    EXPECT_TRUE(report.ok) << report.summary();
+                }
+                break;
+            }
+            case 1:
+                expectOneLine(s.run.err, context);
+                EXPECT_EQ(s.run.err.rfind("needleplan: error: " + problem.string() + ": ", 0), 0u) << context;
+                EXPECT_NE(s.run.err.find("field '" + c.fieldIfRejected), std::string::npos)
+                    << "an input error must name '" << c.fieldIfRejected << "'\n" << context;
+                break;
+            default:
+                ADD_FAILURE() << "exit code must be 0, 1 or 2\n" << context;
+        }
+    }
+
+    INSTANTIATE_TEST_SUITE_P(
+        Cli, ExtremeInput,
+        ::testing::Values(
+            ExtremeCase{"HugeRadius",
+                        valid().set("needle", R"({"radius": 1e200})").set("targets", R"([[0.3, 0.65, 1.5]])"),
+                        "needle.radius"},
+            ExtremeCase{"TinyProblemScale",
+                        valid()
+                            .set("needle", R"({"radius": 1e-300})")
+                            .set("targets", R"([[0.0, 0.0, 1e-300]])")
+                            .set("ports", R"({"x": [0, 0], "y": [0, 0], "z": 0, "grid": [1, 1]})"),
+                        "needle.radius"},
+            ExtremeCase{"PortRangeWiderThanADouble",
+                        with("ports", R"({"x": [-1e308, 1e308], "y": [0, 1], "z": 0, "grid": [5, 5]})"),
+                        "ports.x"}),
+        [](const ::testing::TestParamInfo<ExtremeCase> &info) { return info.param.name; });
+}  // namespace

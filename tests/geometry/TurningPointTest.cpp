@@ -1,0 +1,168 @@
+#include "needleplan/geometry/Angles.h"
+#include "needleplan/geometry/TipFrame.h"
+#include "needleplan/geometry/TurningPoint.h"
+#include "support/RandomGeometry.h"
+#include "support/ReferenceRoots.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <vector>
+
+using namespace needleplan;
+using testing_support::RandomGeometry;
+using testing_support::referenceRoots;
+
+namespace
+{
+    /** The target reached from arc.pointAt(s) by spinning \e spin and inserting \e angle. */
+    Eigen::Vector3d reachedFrom(const Arc &arc, double s, double spin, double angle)
+    {
+        TipFrame tip = arc.frameAt(s);
+        tip.spin(spin);
+        tip.insert(angle * arc.radius, arc.radius);
+        return tip.position();
+    }
+
+    /** Executes a turning point with the tip kinematics: it must land on the target. */
+    void expectExecutable(const Arc &arc, const TurningPoint &tp, const Eigen::Vector3d &target)
+    {
+        EXPECT_LT((reachedFrom(arc, tp.s, tp.spin, tp.next.angle) - target).norm(), 1e-10 * arc.radius);
+        EXPECT_LT((tp.next.end() - target).norm(), 1e-10 * arc.radius);
+        EXPECT_LT((tp.next.start() - arc.pointAt(tp.s)).norm(), 1e-12 * arc.radius);
+        EXPECT_LT((tp.next.e2 - arc.headingAt(tp.s)).norm(), 1e-12);  // the heading is kept
+        EXPECT_LE(tp.residual, 1e-11 * arc.radius);
+    }
+}  // namespace
+
+TEST(TurningPoints, ClosedFormFindsEveryRootTheReferenceSolverFinds)
+{
+    RandomGeometry random(20);
+    int withRoots = 0, twoRoots = 0;
+    for (int i = 0; i < 600; ++i)
+    {
+        const Arc arc = random.arc(2.0 * kPi);
+        const Eigen::Vector3d target = arc.center + random.point(2.5 * arc.radius);
+        const TurningPoints found = findTurningPoints(arc, target);
+        const std::vector<double> reference = referenceRoots(arc, target);
+        // Every sign change the reference brackets is a root the closed form reports.
+        for (double r : reference)
+        {
+            bool matched = false;
+            for (const TurningPoint &tp : found)
+                matched = matched || std::abs(tp.s - r) < 1e-7;
+            EXPECT_TRUE(matched) << "case " << i << ": missed root s = " << r;
+        }
+        // Every reported root is a real one, and no transversal root is invented.
+        for (const TurningPoint &tp : found)
+        {
+            EXPECT_GE(tp.s, 0.0);
+            EXPECT_LE(tp.s, arc.angle);
+            expectExecutable(arc, tp, target);
+        }
+        EXPECT_GE(found.count, reference.size());
+        withRoots += found.count > 0;
+        twoRoots += found.count == 2;
+    }
+    EXPECT_GT(withRoots, 100);  // the battery exercises real cases
+    EXPECT_GT(twoRoots, 10);
+}
+
+TEST(TurningPoints, ConstructedCaseHasTwoTurningPoints)
+{
+    Arc arc;
+    arc.radius = 1.5;
+    arc.center = Eigen::Vector3d(0.2, -0.1, 0.4);
+    arc.e1 = Eigen::Vector3d(1, 1, 0).normalized();
+    arc.e2 = Eigen::Vector3d(0, 0, 1);
+    arc.angle = 2.0 * kPi - 1e-3;
+    const Eigen::Vector3d target = reachedFrom(arc, 1.0, 0.7, 1.2);
+    const TurningPoints found = findTurningPoints(arc, target);
+    ASSERT_EQ(found.count, 2u);
+    EXPECT_NEAR(found.points[0].s, 1.0, 1e-12);
+    EXPECT_NEAR(found.points[0].next.angle, 1.2, 1e-12);
+    EXPECT_NEAR(found.points[0].spin, 0.7, 1e-12);
+    EXPECT_GT(found.points[1].s, found.points[0].s);
+    EXPECT_GT(found.points[1].next.angle, kPi);  // the other root needs a forward angle beyond pi
+    for (const TurningPoint &tp : found)
+        expectExecutable(arc, tp, target);
+    EXPECT_EQ(referenceRoots(arc, target).size(), 2u);
+}
+
+TEST(TurningPoints, SignedSpinsAndForwardAnglesBeyondHalfATurn)
+{
+    RandomGeometry random(21);
+    for (int i = 0; i < 500; ++i)
+    {
+        const Arc arc = random.arc(kPi);
+        const double s = random.uniform(0.0, arc.angle), spin = random.uniform(-kPi + 1e-6, kPi);
+        // Near 0 or 2 pi the target nears the heading line, where the spin is ill-conditioned.
+        const double angle = random.uniform(0.1, 2.0 * kPi - 0.1);
+        const Eigen::Vector3d target = reachedFrom(arc, s, spin, angle);
+        bool recovered = false;
+        for (const TurningPoint &tp : findTurningPoints(arc, target))
+            if (std::abs(tp.s - s) < 1e-8)
+            {
+                recovered = true;
+                EXPECT_NEAR(wrapToPi(tp.spin - spin), 0.0, 1e-7) << "case " << i;
+                EXPECT_NEAR(tp.next.angle, angle, 1e-7) << "case " << i;
+                expectExecutable(arc, tp, target);
+            }
+        EXPECT_TRUE(recovered) << "case " << i;
+    }
+}
+
+// Arc planes where the paper's Eq. (1) frame vanishes or Eq. (4) divides by zero.
+TEST(TurningPoints, DegenerateOrientationsOfThePaperStayExact)
+{
+    const Eigen::Vector3d normals[] = {{1, 0, 1}, {1, 0, -1}, {-1, 0, 1}, {1, 1, 1}, {1, -1, 1},
+                                       {-1, 2, 1}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}};
+    for (const Eigen::Vector3d &raw : normals)
+    {
+        const Eigen::Vector3d n = raw.normalized();
+        Arc arc;
+        arc.radius = 1.5;
+        arc.e1 = n.unitOrthogonal();
+        arc.e2 = n.cross(arc.e1);
+        arc.angle = 1.8;
+        ASSERT_LT((arc.normal() - n).norm(), 1e-15);
+        const Eigen::Vector3d target = reachedFrom(arc, 0.4, 1.0, 0.9);
+        const TurningPoints found = findTurningPoints(arc, target);
+        bool recovered = false;
+        for (const TurningPoint &tp : found)
+        {
+            ASSERT_TRUE(tp.next.center.allFinite() && std::isfinite(tp.spin) && std::isfinite(tp.next.angle));
+            expectExecutable(arc, tp, target);
+            recovered = recovered || (std::abs(tp.s - 0.4) < 1e-10 && std::abs(tp.next.angle - 0.9) < 1e-10 &&
+                                      std::abs(tp.spin - 1.0) < 1e-10);
+        }
+        EXPECT_TRUE(recovered) << "normal " << raw.transpose();
+    }
+}
+
+TEST(TurningPoints, TargetOnTheArcsOwnCircleReportsOnlyTheEnds)
+{
+    Arc arc;
+    arc.radius = 1.0;
+    arc.angle = 1.0;
+    const Eigen::Vector3d ahead = arc.pointAt(2.0);  // further along the same circle
+    const TurningPoints found = findTurningPoints(arc, ahead);
+    ASSERT_EQ(found.count, 2u);
+    EXPECT_EQ(found.points[0].s, 0.0);
+    EXPECT_EQ(found.points[1].s, 1.0);
+    EXPECT_NEAR(found.points[1].next.angle, 1.0, 1e-12);
+    EXPECT_NEAR(found.points[1].spin, 0.0, 1e-12);
+    for (const TurningPoint &tp : found)
+        expectExecutable(arc, tp, ahead);
+}
+
+TEST(TurningPoints, UnreachableTargetHasNone)
+{
+    Arc arc;
+    arc.radius = 1.0;
+    arc.angle = 1.0;
+    EXPECT_EQ(findTurningPoints(arc, Eigen::Vector3d(10, 0, 0)).count, 0u);
+    EXPECT_EQ(findTurningPoints(arc, Eigen::Vector3d(0, 0, 5)).count, 0u);
+    EXPECT_EQ(findTurningPoints(arc, Eigen::Vector3d(0, 0, 0)).count, 0u);  // the centre: g = R > 0
+}

@@ -1,0 +1,55 @@
+#!/bin/sh
+# Plot smoke test: plan the paper's Examples 1 and 2 with the CLI, draw them with
+# scripts/plot_results.py and check that the three PNGs exist and really are PNG files.
+# Usage (from CTest): sh check_plots.sh CLI_BINARY SOURCE_DIR WORK_DIR
+set -eu
+
+if [ "$#" -ne 3 ]; then
+    echo "usage: sh check_plots.sh CLI_BINARY SOURCE_DIR WORK_DIR" >&2
+    exit 2
+fi
+CLI=$1
+SOURCE_DIR=$2
+WORK_DIR=$3
+PYTHON=/usr/bin/python3
+PNG_SIGNATURE="89504e470d0a1a0a"
+
+fail() {
+    echo "check_plots: FAIL: $*" >&2
+    exit 1
+}
+
+# check_png FILE: FILE exists, is non-empty and starts with the 8-byte PNG signature.
+check_png() {
+    [ -f "$1" ] || fail "$1 was not written"
+    [ -s "$1" ] || fail "$1 is empty"
+    signature=$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')
+    [ "$signature" = "$PNG_SIGNATURE" ] \
+        || fail "$1 does not start with the PNG signature (got $signature)"
+    echo "check_plots: ok: $1 ($(wc -c <"$1") bytes, PNG signature)"
+}
+
+# check_example NAME OUT_DIR: plan examples/NAME.json, plot it into OUT_DIR, check the PNGs.
+check_example() {
+    problem="$SOURCE_DIR/examples/$1.json"
+    out=$2
+    mkdir -p "$out"
+    for png in min_damage_map.png order_maps.png needle_path_3d.png; do
+        rm -f "$out/$png"
+    done
+    echo "check_plots: planning $problem"
+    "$CLI" plan "$problem" -o "$out/plan.json" --map "$out/map.csv" --quiet \
+        || fail "needleplan plan $problem exited with status $?"
+    echo "check_plots: plotting into $out"
+    "$PYTHON" "$SOURCE_DIR/scripts/plot_results.py" --problem "$problem" \
+        --plan "$out/plan.json" --map "$out/map.csv" --out "$out" \
+        || fail "plot_results.py exited with status $? for $problem"
+    for png in min_damage_map.png order_maps.png needle_path_3d.png; do
+        check_png "$out/$png"
+    done
+}
+
+mkdir -p "$WORK_DIR"
+check_example paper_example1 "$WORK_DIR"
+check_example paper_example2 "$WORK_DIR/example2"
+echo "check_plots: all plots written and valid"

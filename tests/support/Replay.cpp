@@ -1,0 +1,281 @@
+#include "support/Replay.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace replay
+{
+    namespace
+    {
+        using nlohmann::json;
+
+        Eigen::Vector3d vec(const json &j)
+        {
+            return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+        }
+
+        json readJson(const std::string &path)
+        {
+            std::ifstream in(path);
+            if (!in)
+                throw std::runtime_error("replay: cannot open " + path);
+            return json::parse(in);
+        }
+
+        /** A piece of channel: cut by one insert from a start frame. */
+        struct Piece
+        {
+            Eigen::Vector3d p, t, b;  // tip frame where the piece starts
+            double length;
+            int parent;           // piece the start lies on, -1 for the first
+            double parentOffset;  // where on the parent
+        };
+
+        /** The frame after moving a signed arc length along the circle of the frame (p, t, b). */
+        void roll(double radius, double length, Eigen::Vector3d &p, Eigen::Vector3d &t, Eigen::Vector3d &b)
+        {
+            const Eigen::Vector3d centre = p + radius * b;
+            const Eigen::AngleAxisd rotation(length / radius, t.cross(b));
+            p = centre + rotation * (p - centre);
+            t = rotation * t;
+            b = rotation * b;
+        }
+
+        class Replayer
+        {
+        public:
+            Replayer(const json &plan, const World &world) : plan_(plan), world_(world)
+            {
+            }
+
+            Report run()
+            {
+                try
+                {
+                    runSteps();
+                    checkTotals();
+                }
+                catch (const std::exception &e)
+                {
+                    fail(std::string("malformed plan: ") + e.what());
+                }
+                report_.ok = report_.failures.empty();
+                return std::move(report_);
+            }
+
+        private:
+            void fail(const std::string &what)
+            {
+                report_.failures.push_back(what);
+            }
+
+            double tolerance() const
+            {
+                return 1e-9 * world_.radius;
+            }
+
+            void runSteps()
+            {
+                if (!plan_.at("feasible").get<bool>())
+                    return fail("plan is not feasible");
+                radius_ = plan_.at("radius").get<double>();
+                if (std::abs(radius_ - world_.radius) > 1e-12 * world_.radius)
+                    fail("plan radius differs from the problem's");
+                p_ = vec(plan_.at("port"));
+                t_ = vec(plan_.at("insertion_direction"));
+                b_ = vec(plan_.at("bevel_direction"));
+                if (std::abs(t_.norm() - 1) > 1e-9 || std::abs(b_.norm() - 1) > 1e-9 || std::abs(t_.dot(b_)) > 1e-9)
+                    fail("insertion and bevel directions are not orthonormal");
+                if (std::abs(p_.z() - world_.skinZ) > tolerance())
+                    fail("port is not on the skin plane");
+                if (!(t_.z() > 0))
+                    fail("insertion direction does not point into the tissue");
+                const auto order = plan_.at("order").get<std::vector<int>>();
+                for (const json &step : plan_.at("steps"))
+                    apply(step);
+                if (reached_ != order)
+                    fail("targets reached in another order than 'order'");
+                if (reached_.size() != world_.targets.size())
+                    fail("not every target is reached");
+            }
+
+            void apply(const json &step)
+            {
+                const std::string action = step.at("action").get<std::string>();
+                if (action == "insert")
+                    insert(step.at("length").get<double>(), step.value("reaches_target", 0));
+                else if (action == "retract")
+                    retract(step.at("length").get<double>());
+                else if (action == "spin")
+                    spin(step.at("angle_deg").get<double>());
+                else
+                    fail("unknown action " + action);
+            }
+
+            void insert(double length, int target)
+            {
+                if (!(length >= 0) || !std::isfinite(length))
+                    return fail("insert length not finite and >= 0");
+                pieces_.push_back({p_, t_, b_, length, piece_, offset_});
+                piece_ = int(pieces_.size()) - 1;
+                sampleAndCheck(length);
+                offset_ = length;
+                damage_ += length;
+                if (target > 0)
+                {
+                    if (target > int(world_.targets.size()))
+                        return fail("reaches_target names no target");
+                    const double error = (p_ - world_.targets[target - 1]).norm();
+                    report_.maxTargetError = std::max(report_.maxTargetError, error);
+                    if (error > tolerance())
+                        fail("tip misses target " + std::to_string(target) + " by " + std::to_string(error));
+                    reached_.push_back(target);
+                    if (reached_.size() == world_.targets.size())
+                        retractionAtLast_ = retraction_;
+                }
+            }
+
+            /** Back along the channel: the bevel must be as it was when the piece was cut. */
+            void retract(double length)
+            {
+                if (!(length >= 0) || !std::isfinite(length))
+                    return fail("retract length not finite and >= 0");
+                if (piece_ < 0)
+                    return fail("retract before any insert");
+                if (offset_ <= tolerance() && length > tolerance() && pieces_[piece_].parent >= 0)
+                {
+                    offset_ = pieces_[piece_].parentOffset;  // at a piece's start: continue on its parent
+                    piece_ = pieces_[piece_].parent;
+                }
+                if (length > offset_ + tolerance())
+                    return fail("retraction goes past the start of the channel piece");
+                const Piece &piece = pieces_[piece_];
+                Eigen::Vector3d p = piece.p, t = piece.t, b = piece.b;
+                roll(radius_, offset_, p, t, b);
+                if ((p - p_).norm() > tolerance() || (b - b_).norm() > 1e-9)
+                    return fail("retraction with the bevel not as the piece was cut (spin back first)");
+                roll(radius_, -length, p_, t_, b_);
+                offset_ -= length;
+                retraction_ += length;
+            }
+
+            void spin(double degrees)
+            {
+                if (!(degrees > -180.0 && degrees <= 180.0))
+                    fail("spin angle outside (-180, 180]");
+                b_ = Eigen::AngleAxisd(degrees * M_PI / 180.0, t_) * b_;
+                report_.turningPoints.push_back(p_);
+                ++turns_;
+            }
+
+            /** Samples the piece about to be cut (and moves the tip to its end). */
+            void sampleAndCheck(double length)
+            {
+                const int samples = 1 + int(std::ceil(length / (1e-3 * radius_)));
+                Eigen::Vector3d p = p_, t = t_, b = b_;
+                for (int i = 0; i <= samples; ++i)
+                {
+                    if (i > 0)
+                        roll(radius_, length / samples, p, t, b);
+                    checkPoint(p);
+                }
+                p_ = p;
+                t_ = t;
+                b_ = b;
+            }
+
+            void checkPoint(const Eigen::Vector3d &p)
+            {
+                const double tol = tolerance();
+                if (p.z() < world_.skinZ - tol && !flagged_[0]++)
+                    fail("path leaves the tissue through the skin plane");
+                if (world_.hasTissue &&
+                    ((p.array() < world_.tissueMin.array() - tol).any() ||
+                     (p.array() > world_.tissueMax.array() + tol).any()) &&
+                    !flagged_[1]++)
+                    fail("path leaves the tissue box");
+                for (const auto &sphere : world_.spheres)
+                {
+                    const double clearance = (p - sphere.first).norm() - sphere.second;
+                    report_.minClearance = std::min(report_.minClearance, clearance);
+                    if (clearance <= 0 && !flagged_[2]++)
+                        fail("path touches a sphere obstacle");
+                }
+            }
+
+            void checkTotals()
+            {
+                const double tol = 1e-9 * std::max(1.0, damage_);
+                if (std::abs(plan_.at("tissue_damage").get<double>() - damage_) > tol)
+                    fail("tissue_damage is not the sum of the insert lengths");
+                if (std::abs(plan_.at("retraction_length").get<double>() - retractionAtLast_) > tol)
+                    fail("retraction_length is not the retraction before the last target");
+                if (plan_.at("turns").get<int>() != turns_)
+                    fail("turns is not the number of spins");
+                if (plan_.at("punctures").get<int>() != 1)
+                    fail("punctures is not 1");
+                report_.tissueDamage = damage_;
+                report_.retractionLength = retractionAtLast_;
+                report_.turns = turns_;
+            }
+
+            const json &plan_;
+            const World &world_;
+            Report report_;
+            double radius_{1.0};
+            Eigen::Vector3d p_, t_, b_;
+            std::vector<Piece> pieces_;
+            int piece_{-1};
+            double offset_{0.0};
+            std::vector<int> reached_;
+            double damage_{0.0}, retraction_{0.0}, retractionAtLast_{0.0};
+            int turns_{0};
+            int flagged_[3]{0, 0, 0};
+        };
+    }  // namespace
+
+    World worldFromProblem(const json &problem)
+    {
+        World world;
+        world.radius = problem.at("needle").at("radius").get<double>();
+        world.skinZ = problem.at("ports").at("z").get<double>();
+        for (const json &t : problem.at("targets"))
+            world.targets.push_back(vec(t));
+        if (problem.contains("tissue"))
+        {
+            world.hasTissue = true;
+            world.tissueMin = vec(problem["tissue"].at("min"));
+            world.tissueMax = vec(problem["tissue"].at("max"));
+        }
+        for (const json &o : problem.value("obstacles", json::array()))
+            if (o.at("type") == "sphere")
+                world.spheres.emplace_back(vec(o.at("center")), o.at("radius").get<double>());
+        return world;
+    }
+
+    World worldFromProblemFile(const std::string &path)
+    {
+        return worldFromProblem(readJson(path));
+    }
+
+    std::string Report::summary() const
+    {
+        std::ostringstream out;
+        for (const std::string &f : failures)
+            out << f << "\n";
+        return out.str();
+    }
+
+    Report replayPlan(const json &plan, const World &world)
+    {
+        return Replayer(plan, world).run();
+    }
+
+    Report replayPlanFile(const std::string &planPath, const World &world)
+    {
+        return replayPlan(readJson(planPath), world);
+    }
+}  // namespace replay

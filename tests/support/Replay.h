@@ -1,0 +1,54 @@
+// The tests' independent replay of a plan document (FORMATS.md, "Plan").
+//
+// It shares no code with the library: it reads the plan and the problem JSON itself and moves
+// the tip with Eigen rotations (insert = rotation about the axis t x b through tip + R b), so a
+// plan that passes here is executable by the needle model whatever the library computed.
+#ifndef NEEDLEPLAN_TESTS_REPLAY_H
+#define NEEDLEPLAN_TESTS_REPLAY_H
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace replay
+{
+    /** What a plan must respect, read straight from a problem document. */
+    struct World
+    {
+        double radius{1.0};
+        double skinZ{0.0};
+        std::vector<Eigen::Vector3d> targets;
+        bool hasTissue{false};
+        Eigen::Vector3d tissueMin{Eigen::Vector3d::Zero()}, tissueMax{Eigen::Vector3d::Zero()};
+        std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre, radius
+    };
+
+    World worldFromProblem(const nlohmann::json &problem);
+    World worldFromProblemFile(const std::string &path);
+
+    /** The outcome of a replay. ok is true only if every check held. */
+    struct Report
+    {
+        bool ok{false};
+        std::vector<std::string> failures;
+        double maxTargetError{0.0};   // largest tip-to-target distance at a reaches_target insert
+        double minClearance{1e300};   // least sampled distance from the path to a sphere surface
+        double tissueDamage{0.0};     // recomputed sum of insert lengths
+        double retractionLength{0.0}; // recomputed retraction before the last target
+        int turns{0};                 // recomputed spin count
+        std::vector<Eigen::Vector3d> turningPoints;  // tip positions at each spin
+        std::string summary() const;  // the failures, one per line
+    };
+
+    /** Replays \e plan (a FORMATS.md plan document) in \e world: tip on each named target to
+        1e-9 R, order, totals, spins in (-180, 180], retractions only back along the channel with
+        the bevel as cut, and the whole path (sampled densely) above the skin, inside the tissue
+        box and clear of every sphere. */
+    Report replayPlan(const nlohmann::json &plan, const World &world);
+    Report replayPlanFile(const std::string &planPath, const World &world);
+}  // namespace replay
+
+#endif
