@@ -19,12 +19,13 @@ namespace needleplan
 
     bool mayReach(const Arc &arc, const Eigen::Vector3d &target)
     {
+        // The spindle torus f = (R - rho)^2 + z^2 - (2R)^2 <= 0, i.e. |T - C|^2 - 3R^2 <= 2 R rho,
+        // decided without a square root: this runs once per arc in the search's inner loop.
         const double r = arc.radius;
-        const double reach = 2.0 * r * (1.0 + 1e-12);  // every new arc stays within 2R of its start
-        if (torusFunction(target, arc.center, arc.normal(), r, reach) > 0.0)
-            return false;  // outside the spindle torus about the whole circle
-        // Where the nearest circle point lies off the arc, the arc's nearest point is an end:
-        // the ball of radius 2R there holds the paper's horn torus at that end.
-        return arc.distanceTo(target) <= reach;
+        const Eigen::Vector3d rel = target - arc.center;
+        const double x = rel.dot(arc.e1), y = rel.dot(arc.e2);
+        const double slack = 4.0 * (1e-12 * r) * r;  // admits round-off on the torus surface
+        const double lhs = rel.squaredNorm() - 3.0 * r * r - slack;
+        return lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y);
     }
 }  // namespace needleplan

@@ -17,6 +17,8 @@ namespace needleplan
     namespace
     {
         constexpr double kInfinity = std::numeric_limits<double>::infinity();
+        /** extend()'s answer when no arc of the branch was found blocked. */
+        constexpr std::size_t kAllValid = std::numeric_limits<std::size_t>::max();
 
         std::vector<std::vector<int>> allOrders(std::size_t n)
         {
@@ -42,13 +44,39 @@ namespace needleplan
         }
     }  // namespace
 
-    /** The chain being grown depth-first and the best complete one so far. */
+    /** The chain being grown depth-first, which of its arcs are known valid, and the best
+        complete chain so far. */
     struct MultiTargetSearch::Branch
     {
         InsertionChain current;
+        std::vector<char> validated;
         double cost{0.0};
         InsertionChain best;
         double bestCost{kInfinity};
+
+        void start(const Arc &first, double rotation)
+        {
+            current.arcs.assign(1, first);
+            current.rotation = rotation;
+            validated.assign(1, 0);
+            cost = first.length();
+        }
+        void push(const TurningPoint &tp, double newCost)
+        {
+            current.arcs.push_back(tp.next);
+            current.turnParams.push_back(tp.s);
+            current.spins.push_back(tp.spin);
+            validated.push_back(0);
+            cost = newCost;
+        }
+        void pop(double oldCost)
+        {
+            current.arcs.pop_back();
+            current.turnParams.pop_back();
+            current.spins.pop_back();
+            validated.pop_back();
+            cost = oldCost;
+        }
     };
 
     MultiTargetSearch::MultiTargetSearch(double radius, std::vector<Eigen::Vector3d> targets,
@@ -61,41 +89,46 @@ namespace needleplan
     {
     }
 
-    void MultiTargetSearch::extend(Branch &branch, std::size_t depth) const
+    std::size_t MultiTargetSearch::extend(Branch &branch, std::size_t depth) const
     {
         const std::vector<int> &order = branch.current.order;
         if (depth + 1 == order.size())
-        {
-            if (branch.cost < branch.bestCost)
-            {
-                branch.bestCost = branch.cost;
-                branch.best = branch.current;
-            }
-            return;
-        }
+            return acceptIfValid(branch);
         const Arc arc = branch.current.arcs[depth];
         const Eigen::Vector3d &target = targets_[order[depth + 1]];
         if (settings_.reachabilityFilter && !mayReach(arc, target))
-            return;
+            return kAllValid;
         for (const TurningPoint &tp : findTurningPoints(arc, target))
         {
             const double cost = branch.cost + tp.next.length();
             // Later arcs only add length, so a branch already as long as the best cannot win.
             if (!allowedForwardAngle(tp.next) || cost >= branch.bestCost)
                 continue;
-            if (validator_ != nullptr && !validator_->isArcValid(tp.next))
-                continue;
-            branch.current.arcs.push_back(tp.next);
-            branch.current.turnParams.push_back(tp.s);
-            branch.current.spins.push_back(tp.spin);
             const double before = branch.cost;
-            branch.cost = cost;
-            extend(branch, depth + 1);
-            branch.cost = before;
-            branch.current.arcs.pop_back();
-            branch.current.turnParams.pop_back();
-            branch.current.spins.pop_back();
+            branch.push(tp, cost);
+            const std::size_t blocked = extend(branch, depth + 1);
+            branch.pop(before);
+            if (blocked <= depth)
+                return blocked;  // this arc or an earlier one is blocked: so is every branch of it
         }
+        return kAllValid;
+    }
+
+    std::size_t MultiTargetSearch::acceptIfValid(Branch &branch) const
+    {
+        // Validity is checked last and once per arc: only a chain that would become the best
+        // pays for it, and an arc found blocked cuts off every branch grown from it.
+        for (std::size_t k = 0; k < branch.current.arcs.size(); ++k)
+        {
+            if (branch.validated[k])
+                continue;
+            if (validator_ != nullptr && !validator_->isArcValid(branch.current.arcs[k]))
+                return k;
+            branch.validated[k] = 1;
+        }
+        branch.bestCost = branch.cost;
+        branch.best = branch.current;
+        return kAllValid;
     }
 
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
@@ -115,11 +148,9 @@ namespace needleplan
         {
             const double alpha = 2.0 * kPi * double(k) / double(n);
             const Arc arc = family.arcAt(alpha);
-            if (!entersTissue(arc) || (validator_ != nullptr && !validator_->isArcValid(arc)))
+            if (!entersTissue(arc))
                 continue;
-            branch.current.arcs.assign(1, arc);
-            branch.current.rotation = alpha;
-            branch.cost = arc.length();
+            branch.start(arc, alpha);
             extend(branch, 0);
         }
         if (branch.bestCost == kInfinity)

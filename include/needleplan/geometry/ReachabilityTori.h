@@ -15,11 +15,12 @@ namespace needleplan
     /** \brief The reachability pre-filter of the paper's section 4: a necessary condition for a
         turning point on \e arc to reach \e target with one new arc of forward angle below pi.
 
-        Every such new arc stays within 2R of its turning point, so the target must lie inside
-        the spindle torus about the arc's circle (major radius R, minor 2R) and, where its
-        nearest circle point falls outside the arc, inside the ball of radius 2R about the
-        nearer end (which holds the paper's horn torus there). The test can only reject targets
-        that have no turning point, so it never changes a search result. */
+        Every such new arc stays within 2R of its turning point, which lies on the arc's circle,
+        so the target must lie inside the spindle torus about that circle (major radius R, minor
+        2R; the paper's f of Eq. (14) about n1). The paper's horn tori at the arc's ends would
+        cut the set further, but against the exact closed-form solver they cost more than they
+        save (see the README's figures). The test only rejects targets that have no turning
+        point, so it never changes a search result. */
     bool mayReach(const Arc &arc, const Eigen::Vector3d &target);
 }  // namespace needleplan
 

@@ -54,7 +54,11 @@ namespace needleplan
 
     private:
         struct Branch;
-        void extend(Branch &branch, std::size_t depth) const;
+        /** Grows the branch from its arc at \e depth; returns the depth of an arc found
+            blocked, or the largest size_t if none was. */
+        std::size_t extend(Branch &branch, std::size_t depth) const;
+        /** Makes the complete branch the best if all its arcs are valid; returns as extend. */
+        std::size_t acceptIfValid(Branch &branch) const;
 
         double radius_;
         std::vector<Eigen::Vector3d> targets_;
