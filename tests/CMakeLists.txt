@@ -26,9 +26,7 @@ needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.c
   geometry/ReachabilityToriTest.cpp)
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CliTest.cpp) # TEMP until the battery lands
-  needleplan_test(test_cli cli/CliTest.cpp)
-endif()
+needleplan_test(test_cli cli/CliTest.cpp)
 
 # The pictures: the CLI's files rendered by the plotting script with Debian's matplotlib.
 add_test(NAME plots_example1

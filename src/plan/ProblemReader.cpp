@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -19,6 +20,17 @@ namespace needleplan
         constexpr double kMaxFirstArcs = 2e9;
         constexpr std::size_t kMaxPorts = 1000000;
         constexpr long long kMaxRotationSamples = 100000;
+        /** Largest magnitude of any length or coordinate: keeps R^4 and |T - C|^4 finite. */
+        constexpr double kMaxMagnitude = 1e12;
+        /** Smallest radius: keeps the 1e-9 R tolerances above the double's resolution. */
+        constexpr double kMinRadius = 1e-9;
+
+        /** A key or string from the file, printable on one line. */
+        std::string printable(const std::string &text)
+        {
+            const std::string quoted = json(text).dump();  // escapes newlines and control characters
+            return quoted.substr(1, quoted.size() - 2);
+        }
 
         std::string formatNumber(double v)
         {
@@ -180,7 +192,7 @@ namespace needleplan
                     for (const char *key : allowed)
                         known = known || item.key() == key;
                     if (!known)
-                        throw ProblemError("unknown field '" + child(item.key()) + "'");
+                        throw ProblemError("unknown field '" + child(printable(item.key())) + "'");
                 }
                 return *this;
             }
@@ -224,6 +236,8 @@ namespace needleplan
                 const double v = value_.get<double>();
                 if (!std::isfinite(v))
                     fail("must be a finite number");
+                if (std::abs(v) > kMaxMagnitude)
+                    fail("must be within +-" + formatNumber(kMaxMagnitude) + ", not " + formatNumber(v));
                 return v;
             }
 
@@ -239,6 +253,9 @@ namespace needleplan
             {
                 if (!value_.is_number_integer())
                     fail("must be an integer");
+                if (value_.is_number_unsigned() && value_.get<unsigned long long>() > (unsigned long long)hi)
+                    fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", not " +
+                         value_.dump());
                 const long long v = value_.get<long long>();
                 if (v < lo || v > hi)
                     fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", not " +
@@ -353,7 +370,7 @@ namespace needleplan
                     o.at("type").fail("'" + type + "' obstacles need the FCL validity layer, which is not built yet; "
                                       "use spheres");
                 else
-                    o.at("type").fail("unknown obstacle type '" + type + "' (expected sphere, box or mesh)");
+                    o.at("type").fail("unknown obstacle type '" + printable(type) + "' (expected sphere, box or mesh)");
             }
         }
 
@@ -365,8 +382,11 @@ namespace needleplan
             if (f.has("source"))
                 ref.source = f.at("source").string();
             if (f.has("order"))
-                for (double v : f.at("order").numbers(1, kMaxTargets))
-                    ref.order.push_back(int(v));
+            {
+                const Field order = f.at("order");
+                for (std::size_t i = 0; i < order.arraySize(1, kMaxTargets); ++i)
+                    ref.order.push_back(int(order.at(i).integer(1, kMaxTargets)));
+            }
             if (f.has("port"))
                 ref.port = f.at("port").numbers(2, 3);
             if (f.has("insertion_direction"))
@@ -409,12 +429,17 @@ namespace needleplan
 
         Problem readDocument(const json &doc)
         {
+            if (!doc.is_object())
+                throw ProblemError("malformed JSON for a problem: the document must be an object, not " +
+                                   std::string(doc.type_name()));
             const Field root(doc, "");
             root.object({"needle", "targets", "ports", "search", "tissue", "obstacles", "reference"});
             Problem p;
             const Field needle = root.at("needle");
             needle.object({"radius"});
             p.radius = needle.at("radius").positive();
+            if (p.radius < kMinRadius)
+                needle.at("radius").fail("must be at least " + formatNumber(kMinRadius));
 
             const Field targets = root.at("targets");
             const std::size_t n = targets.arraySize(1, kMaxTargets);
@@ -470,8 +495,9 @@ namespace needleplan
 
     Problem readProblemFile(const std::string &path)
     {
+        std::error_code ec;
         std::ifstream in(path);
-        if (!in)
+        if (!std::filesystem::is_regular_file(path, ec) || !in)
             throw ProblemError(path + ": cannot open the problem file");
         std::ostringstream text;
         text << in.rdbuf();
