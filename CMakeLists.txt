@@ -23,6 +23,7 @@ add_library(needleplan_core
   src/geometry/Angles.cpp
   src/geometry/Arc.cpp
   src/geometry/TipFrame.cpp
+  src/geometry/PointSteering.cpp
   src/geometry/FirstArcFamily.cpp
   src/geometry/TurningPoint.cpp
   src/geometry/ReachabilityTori.cpp
@@ -33,6 +34,7 @@ add_library(needleplan_core
   src/search/IndependentInsertions.cpp
   src/search/MultiTargetSearch.cpp
   src/search/ProblemSolver.cpp
+  src/search/PortSweep.cpp
   validity/src/AnalyticArcValidator.cpp
 )
 target_include_directories(needleplan_core PUBLIC

@@ -5,12 +5,11 @@
 #include "needleplan/geometry/ReachabilityTori.h"
 #include "needleplan/geometry/TurningPoint.h"
 
+#include "needleplan/search/PortSweep.h"
+
 #include <algorithm>
-#include <atomic>
 #include <limits>
-#include <mutex>
 #include <numeric>
-#include <thread>
 
 namespace needleplan
 {
@@ -160,66 +159,26 @@ namespace needleplan
 
     SearchResult MultiTargetSearch::run(const PortGrid &grid) const
     {
-        const std::size_t ports = grid.size();
+        std::vector<Eigen::Vector3d> ports(grid.size());
+        for (std::size_t p = 0; p < ports.size(); ++p)
+            ports[p] = grid.port(p);
+        PortSweep sweep(*this, std::move(ports));
+        PortSweep::Progress progress;
+        if (settings_.progress)
+            progress = [this](std::size_t done, std::size_t total, double) { settings_.progress(done, total); };
+        sweep.advance(settings_.threads, {}, progress);
+
         SearchResult result;
-        DamageMaps &maps = result.maps;
-        maps.grid = grid;
-        maps.orders = orders_;
-        maps.perOrder.assign(orders_.size(), std::vector<double>(ports, kInfinity));
-        maps.minimum.assign(ports, kInfinity);
-        maps.bestOrder.assign(ports, -1);
-        std::vector<std::optional<InsertionChain>> bestAtPort(ports);
-
-        // Each port is solved alone and written to its own slots, so the thread count cannot
-        // change any number.
-        auto solvePort = [&](std::size_t p) {
-            const Eigen::Vector3d port = grid.port(p);
-            for (std::size_t o = 0; o < orders_.size(); ++o)
-            {
-                std::optional<InsertionChain> chain = bestChain(port, orders_[o]);
-                if (!chain)
-                    continue;
-                const double damage = chain->damage();
-                maps.perOrder[o][p] = damage;
-                if (damage < maps.minimum[p])
-                {
-                    maps.minimum[p] = damage;
-                    maps.bestOrder[p] = int(o);
-                    bestAtPort[p] = std::move(chain);
-                }
-            }
-        };
-
-        std::atomic<std::size_t> next{0};
-        std::atomic<std::size_t> done{0};
-        std::mutex progressMutex;
-        auto worker = [&]() {
-            for (std::size_t p = next++; p < ports; p = next++)
-            {
-                solvePort(p);
-                const std::size_t finished = ++done;
-                if (settings_.progress)
-                {
-                    std::lock_guard<std::mutex> lock(progressMutex);
-                    settings_.progress(finished, ports);
-                }
-            }
-        };
-        unsigned threads = settings_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : settings_.threads;
-        threads = unsigned(std::min<std::size_t>(threads, std::max<std::size_t>(ports, 1)));
-        std::vector<std::thread> pool;
-        for (unsigned i = 1; i < threads; ++i)
-            pool.emplace_back(worker);
-        worker();
-        for (std::thread &t : pool)
-            t.join();
-
-        for (std::size_t p = 0; p < ports; ++p)
-            if (bestAtPort[p] && (!result.best || maps.minimum[p] < maps.minimum[result.bestPort]))
-            {
-                result.best = bestAtPort[p];
-                result.bestPort = p;
-            }
+        result.maps.grid = grid;
+        result.maps.orders = orders_;
+        result.maps.perOrder = sweep.perOrder();
+        result.maps.minimum = sweep.minimum();
+        result.maps.bestOrder = sweep.bestOrder();
+        if (const std::optional<std::size_t> best = sweep.bestPort())
+        {
+            result.best = sweep.chainAt(*best);
+            result.bestPort = *best;
+        }
         return result;
     }
 }  // namespace needleplan

@@ -24,6 +24,11 @@ namespace needleplan
         void retract(double length, double radius);
         /** \brief Turn the bevel by \e angle radians about the heading (b <- b cos + (t x b) sin). */
         void spin(double angle);
+        /** \brief Insert by the signed arc length \e length with curvature \e curvature (>= 0)
+            while the bevel turns uniformly by \e spinAngle about the heading: the exact screw
+            motion of a constant body twist (a helix; an arc when \e spinAngle = 0, a straight
+            line when \e curvature = 0, a pure spin when \e length = 0). Exact in closed form. */
+        void screw(double length, double curvature, double spinAngle);
 
         /** \brief Tip position. */
         const Eigen::Vector3d &position() const

@@ -1,0 +1,90 @@
+#ifndef NEEDLEPLAN_SEARCH_PORT_SWEEP_H
+#define NEEDLEPLAN_SEARCH_PORT_SWEEP_H
+
+#include "needleplan/plan/InsertionChain.h"
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace needleplan
+{
+    class MultiTargetSearch;
+
+    /** \brief The multi-target search over a list of candidate ports, stoppable and resumable:
+        the engine of the port map and of the anytime OMPL planner.
+
+        Ports are visited coarse to fine (bit-reversed index order), so a sweep stopped early has
+        sampled the whole port set evenly. Each port is solved alone and written to its own
+        slots, so the result over a set of searched ports does not depend on the thread count or
+        the visiting order; ties between ports go to the lowest index. */
+    class PortSweep
+    {
+    public:
+        /** \brief Called after each port with (ports searched, ports in all, least damage so
+            far); one call at a time, possibly from a worker thread. */
+        using Progress = std::function<void(std::size_t, std::size_t, double)>;
+
+        /** \brief A sweep of \e search (which must outlive it) over \e ports; nothing is searched yet. */
+        PortSweep(const MultiTargetSearch &search, std::vector<Eigen::Vector3d> ports);
+
+        /** \brief Searches ports not searched yet with \e threads workers (0: one per hardware
+            thread) until every port is searched or \e stop returns true; \e stop is asked
+            before each port, so a port once started is finished. Returns complete(). */
+        bool advance(unsigned threads, const std::function<bool()> &stop = {}, const Progress &progress = {});
+
+        /** \brief True when every port has been searched. */
+        bool complete() const
+        {
+            return searched_ == ports_.size();
+        }
+        /** \brief Number of ports searched so far. */
+        std::size_t searched() const
+        {
+            return searched_;
+        }
+        /** \brief The candidate ports. */
+        const std::vector<Eigen::Vector3d> &ports() const
+        {
+            return ports_;
+        }
+        /** \brief perOrder()[o][p]: least damage for order o at port p (+infinity if none or not searched). */
+        const std::vector<std::vector<double>> &perOrder() const
+        {
+            return perOrder_;
+        }
+        /** \brief minimum()[p]: least damage over all orders at port p (+infinity if none). */
+        const std::vector<double> &minimum() const
+        {
+            return minimum_;
+        }
+        /** \brief bestOrder()[p]: the order index of minimum()[p], or -1. */
+        const std::vector<int> &bestOrder() const
+        {
+            return bestOrder_;
+        }
+        /** \brief The least-damage chain at port \e p, if one was found. */
+        const std::optional<InsertionChain> &chainAt(std::size_t p) const
+        {
+            return chains_[p];
+        }
+        /** \brief The port of the least-damage chain over the searched ports, if any. */
+        std::optional<std::size_t> bestPort() const;
+
+    private:
+        void solvePort(std::size_t p);
+
+        const MultiTargetSearch &search_;
+        std::vector<Eigen::Vector3d> ports_;
+        std::vector<std::size_t> visitOrder_;
+        std::size_t searched_{0};
+        std::vector<std::vector<double>> perOrder_;
+        std::vector<double> minimum_;
+        std::vector<int> bestOrder_;
+        std::vector<std::optional<InsertionChain>> chains_;
+    };
+}  // namespace needleplan
+
+#endif

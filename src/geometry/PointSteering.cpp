@@ -1,0 +1,90 @@
+#include "needleplan/geometry/PointSteering.h"
+
+#include "needleplan/geometry/Angles.h"
+
+#include <cmath>
+
+namespace needleplan
+{
+    namespace
+    {
+        /** The point relative to the tip: along the heading, and the length and direction of
+            the part orthogonal to it (the bevel when that part vanishes). */
+        struct LocalPoint
+        {
+            double along{0.0};
+            double across{0.0};
+            Eigen::Vector3d side;
+            double distance{0.0};
+        };
+
+        LocalPoint localPoint(const TipFrame &from, const Eigen::Vector3d &point, double radius)
+        {
+            LocalPoint local;
+            const Eigen::Vector3d d = point - from.position();
+            local.distance = d.norm();
+            local.along = d.dot(from.heading());
+            const Eigen::Vector3d perpendicular = d - local.along * from.heading();
+            local.across = perpendicular.norm();
+            // Below round-off the side is undefined: keep the bevel (no spin).
+            const bool onAxis = local.across <= 1e-14 * (local.distance + radius);
+            local.across = onAxis ? 0.0 : local.across;
+            local.side = onAxis ? from.bevel() : Eigen::Vector3d(perpendicular / local.across);
+            return local;
+        }
+
+        /** The radius-R arc in the point's plane, ending at the circle's point closest to it. */
+        PointSteering fixedRadius(const LocalPoint &local, double radius)
+        {
+            PointSteering steering;
+            steering.curvature = 1.0 / radius;
+            // Relative to the centre C = p + R n the point is (along) t + (across - R) n; the
+            // circle's point at sweep s is R (-n cos s + t sin s).
+            const double offset = local.across - radius;
+            const double fromCentre = std::hypot(local.along, offset);
+            const double sweep = fromCentre > 0.0 ? wrapToTwoPi(std::atan2(local.along, -offset)) : 0.0;
+            steering.length = radius * sweep;
+            steering.miss = std::abs(fromCentre - radius);
+            return steering;
+        }
+
+        /** phi / sin(phi) for phi in [0, pi/2], with its series near 0. */
+        double arcOverChord(double phi)
+        {
+            return phi < 1e-6 ? 1.0 + phi * phi / 6.0 : phi / std::sin(phi);
+        }
+    }  // namespace
+
+    TipFrame PointSteering::frameAt(const TipFrame &from, double fraction) const
+    {
+        TipFrame frame = from;
+        if (fraction <= 0.0)
+            return frame;
+        frame.spin(spin);
+        frame.screw(fraction * length, curvature, 0.0);
+        return frame;
+    }
+
+    PointSteering steerTowards(const TipFrame &from, const Eigen::Vector3d &point, double radius, bool dutyCycled)
+    {
+        const LocalPoint local = localPoint(from, point, radius);
+        const double spin = signedAngle(from.bevel(), local.side, from.heading());
+        if (local.distance == 0.0)
+            return PointSteering{};
+        // The circle tangent to t through the point subtends twice the angle phi between t and
+        // the chord, and has curvature 2 sin(phi) / |d|: never a division by a vanishing term.
+        const double phi = std::atan2(local.across, local.along);
+        const double curvature = 2.0 * local.across / (local.distance * local.distance);
+        if (dutyCycled && phi <= 0.5 * kPi && curvature * radius <= 1.0)
+        {
+            PointSteering steering;
+            steering.spin = spin;
+            steering.curvature = curvature;
+            steering.length = local.distance * arcOverChord(phi);
+            return steering;
+        }
+        PointSteering steering = fixedRadius(local, radius);
+        steering.spin = spin;
+        return steering;
+    }
+}  // namespace needleplan
