@@ -23,7 +23,8 @@ function(needleplan_test name)
 endfunction()
 
 needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.cpp geometry/TurningPointTest.cpp
-  geometry/ReachabilityToriTest.cpp)
+  geometry/ReachabilityToriTest.cpp
+  geometry/SteeringTest.cpp)
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
 needleplan_test(test_cli cli/CliTest.cpp)
