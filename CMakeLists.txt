@@ -15,6 +15,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(NeedleplanOmpl)
 
 set(NEEDLEPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -43,9 +45,33 @@ target_include_directories(needleplan_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(needleplan_core PRIVATE ${NEEDLEPLAN_WARNINGS})
-set_target_properties(needleplan_core PROPERTIES OUTPUT_NAME needleplan EXPORT_NAME needleplan
+set_target_properties(needleplan_core PROPERTIES OUTPUT_NAME needleplan_core EXPORT_NAME core
   POSITION_INDEPENDENT_CODE ON)
-add_library(needleplan::needleplan ALIAS needleplan_core)
+add_library(needleplan::core ALIAS needleplan_core)
+
+# The OMPL adapters: the needle state space and control formulation, the multi-target planner.
+add_library(needleplan_ompl
+  statespaces/src/NeedleStateSpace.cpp
+  statespaces/src/NeedleControlSpace.cpp
+  statespaces/src/NeedleStatePropagator.cpp
+  planners/src/MultiTargetGoal.cpp
+  planners/src/SpaceInformationArcValidator.cpp
+  planners/src/MultiTargetInsertionPlanner.cpp
+)
+target_include_directories(needleplan_ompl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/statespaces/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/planners/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(needleplan_ompl PUBLIC needleplan_core needleplan::OMPL)
+target_compile_options(needleplan_ompl PRIVATE ${NEEDLEPLAN_WARNINGS})
+set_target_properties(needleplan_ompl PROPERTIES OUTPUT_NAME needleplan_ompl EXPORT_NAME ompl
+  POSITION_INDEPENDENT_CODE ON)
+add_library(needleplan::ompl ALIAS needleplan_ompl)
+
+# Everything, for users: find_package(needleplan) gives needleplan::needleplan.
+add_library(needleplan INTERFACE)
+target_link_libraries(needleplan INTERFACE needleplan_core needleplan_ompl)
+add_library(needleplan::needleplan ALIAS needleplan)
 
 add_executable(needleplan_cli src/cli/main.cpp src/cli/Summary.cpp)
 target_link_libraries(needleplan_cli PRIVATE needleplan_core Boost::program_options)

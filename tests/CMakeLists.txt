@@ -34,3 +34,11 @@ add_test(NAME plots_example1
   COMMAND ${CMAKE_COMMAND} -E env PYTHONNOUSERSITE=1
     /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/plots/check_plots.sh $<TARGET_FILE:needleplan_cli> ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/plots)
+
+function(needleplan_ompl_test name)
+  needleplan_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE needleplan_ompl)
+endfunction()
+
+needleplan_ompl_test(test_statespaces statespaces/NeedleStateSpaceTest.cpp statespaces/ControlTest.cpp)
+needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp)

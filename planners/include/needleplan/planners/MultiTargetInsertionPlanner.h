@@ -1,0 +1,146 @@
+#ifndef NEEDLEPLAN_PLANNERS_MULTI_TARGET_INSERTION_PLANNER_H
+#define NEEDLEPLAN_PLANNERS_MULTI_TARGET_INSERTION_PLANNER_H
+
+#include "needleplan/plan/InsertionChain.h"
+#include "needleplan/plan/Plan.h"
+#include "needleplan/plan/PortGrid.h"
+
+#include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace needleplan
+{
+    class ArcValidator;
+    class MultiTargetSearch;
+    class PortSweep;
+
+    /** \brief The paper's insert-retract-turn planner as an OMPL planner: one skin puncture,
+        every target of a MultiTargetGoal reached exactly, least tissue damage (total inserted
+        length) over the candidate ports, target orders and first-arc rotations.
+
+        Inputs: the state space must be a NeedleStateSpace (its radius is the needle's, its
+        position bounds are the tissue box). The goal is a MultiTargetGoal (or a GoalState /
+        GoalStates, whose positions are the targets). The candidate ports are the grid of a port
+        region set with setPortRegion() (the skin rectangle of FORMATS.md, whose z is the skin
+        plane); without one, the positions of the problem's start states (their orientations
+        are not used: the first arc fixes the heading). Every arc is checked through the
+        SpaceInformation's state validity checker (SpaceInformationArcValidator).
+
+        Anytime: solve() searches ports coarse to fine until the termination condition fires,
+        then returns the best plan so far, marked approximate while ports remain; calling solve()
+        again resumes, and once every port is searched the plan is exact (and the optimum of the
+        grid). The solution path holds tip states along the whole motion, insertions,
+        retractions and spins; getPlan() gives the executable plan of FORMATS.md. */
+    class MultiTargetInsertionPlanner : public ompl::base::Planner
+    {
+    public:
+        /** \brief The planner for \e si. */
+        explicit MultiTargetInsertionPlanner(const ompl::base::SpaceInformationPtr &si);
+        ~MultiTargetInsertionPlanner() override;
+
+        ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+        void clear() override;
+        void setup() override;
+        void getPlannerData(ompl::base::PlannerData &data) const override;
+
+        /** \brief Sets the candidate ports to the grid \e ports (heading into increasing z). */
+        void setPortRegion(const PortGrid &ports);
+        /** \brief Uses the start states as candidate ports again. */
+        void clearPortRegion();
+        /** \brief The port region, if one is set. */
+        const std::optional<PortGrid> &getPortRegion() const
+        {
+            return portRegion_;
+        }
+
+        /** \brief N12: first arcs tried per port and order (>= 1). */
+        void setRotationSamples(unsigned samples);
+        /** \brief N12. */
+        unsigned getRotationSamples() const
+        {
+            return rotationSamples_;
+        }
+        /** \brief Turns the reachability-tori pre-filter on or off (it never changes a result). */
+        void setReachabilityFilter(bool on);
+        /** \brief Whether the pre-filter is on. */
+        bool getReachabilityFilter() const
+        {
+            return reachabilityFilter_;
+        }
+        /** \brief Worker threads (0: one per hardware thread); above 1 the validity checker must be thread-safe. */
+        void setThreads(unsigned threads);
+        /** \brief Worker threads. */
+        unsigned getThreads() const
+        {
+            return threads_;
+        }
+        /** \brief Ports along x of the port region (>= 1; 1 needs a range of zero width). */
+        void setPortGridX(unsigned nx);
+        /** \brief Ports along x. */
+        unsigned getPortGridX() const;
+        /** \brief Ports along y of the port region. */
+        void setPortGridY(unsigned ny);
+        /** \brief Ports along y. */
+        unsigned getPortGridY() const;
+
+        /** \brief The plan found (feasible false, with a reason, until one is). */
+        const Plan &getPlan() const
+        {
+            return plan_;
+        }
+        /** \brief The geometry of the plan found, if any. */
+        const std::optional<InsertionChain> &getInsertionChain() const
+        {
+            return chain_;
+        }
+        /** \brief Ports searched so far, and in all. */
+        std::size_t getPortsSearched() const;
+        /** \brief Number of candidate ports (0 before the first solve()). */
+        std::size_t getPortCount() const;
+        /** \brief Least tissue damage found so far (+infinity if none). */
+        double getBestDamage() const
+        {
+            return bestDamage_.load();
+        }
+
+    private:
+        /** Builds the search from the problem definition; false (with an OMPL error) if unusable. */
+        bool prepare(ompl::base::PlannerStatus &failure);
+        void adoptBest();
+        std::shared_ptr<ompl::geometric::PathGeometric> pathOf(const InsertionChain &chain) const;
+        void resetSearch();
+        /** Rebuilds the tree of arcs getPlannerData() exports. */
+        void buildTree(const InsertionChain &chain);
+        void freeTreeStates();
+
+        /** A piece of arc between two tree vertices. */
+        struct TreeEdge
+        {
+            std::size_t from, to;
+            double length;
+        };
+
+        std::optional<PortGrid> portRegion_;
+        unsigned rotationSamples_{271};
+        bool reachabilityFilter_{true};
+        unsigned threads_{1};
+        std::size_t gridX_{41}, gridY_{41};
+
+        std::unique_ptr<ArcValidator> validator_;
+        std::unique_ptr<MultiTargetSearch> search_;
+        std::unique_ptr<PortSweep> sweep_;
+        std::optional<InsertionChain> chain_;
+        Plan plan_;
+        std::atomic<double> bestDamage_;
+        std::vector<ompl::base::State *> treeStates_;
+        std::vector<TreeEdge> treeEdges_;
+        std::vector<std::size_t> treeTargets_;
+    };
+}  // namespace needleplan
+
+#endif

@@ -1,0 +1,359 @@
+#include "needleplan/planners/MultiTargetInsertionPlanner.h"
+
+#include "needleplan/planners/MultiTargetGoal.h"
+#include "needleplan/planners/SpaceInformationArcValidator.h"
+#include "needleplan/search/MultiTargetSearch.h"
+#include "needleplan/search/PortSweep.h"
+#include "needleplan/statespaces/NeedleStateSpace.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/util/Exception.h>
+#include <ompl/util/String.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace needleplan
+{
+    namespace ob = ompl::base;
+    namespace og = ompl::geometric;
+
+    namespace
+    {
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+        /** The exhaustive order search enumerates n! orders. */
+        constexpr std::size_t kMaxTargets = 7;
+
+        Eigen::Vector3d positionOf(const ob::State *state)
+        {
+            const auto *s = state->as<ob::SE3StateSpace::StateType>();
+            return {s->getX(), s->getY(), s->getZ()};
+        }
+
+        /** The targets of a goal the planner understands, or nothing. */
+        std::optional<std::vector<Eigen::Vector3d>> targetsOf(const ob::Goal *goal)
+        {
+            if (const auto *multi = dynamic_cast<const MultiTargetGoal *>(goal))
+                return multi->getTargets();
+            if (const auto *states = dynamic_cast<const ob::GoalStates *>(goal))
+            {
+                std::vector<Eigen::Vector3d> targets;
+                for (std::size_t i = 0; i < states->getStateCount(); ++i)
+                    targets.push_back(positionOf(states->getState(unsigned(i))));
+                return targets;
+            }
+            if (const auto *state = dynamic_cast<const ob::GoalState *>(goal))
+                return std::vector<Eigen::Vector3d>{positionOf(state->getState())};
+            return std::nullopt;
+        }
+
+        bool hasCoincidentTargets(const std::vector<Eigen::Vector3d> &targets, double radius)
+        {
+            for (std::size_t i = 0; i < targets.size(); ++i)
+                for (std::size_t j = i + 1; j < targets.size(); ++j)
+                    if ((targets[i] - targets[j]).norm() <= 1e-9 * radius)
+                        return true;
+            return false;
+        }
+
+        /** Tip frames no farther apart than \e spacing along \e arc from s = from to s = to (either direction). */
+        std::vector<double> samplesAlong(const Arc &arc, double from, double to, double spacing)
+        {
+            const unsigned intervals = unsigned(std::max(1.0, std::ceil(std::abs(to - from) * arc.radius / spacing)));
+            std::vector<double> s(intervals + 1);
+            for (unsigned i = 0; i <= intervals; ++i)
+                s[i] = i == intervals ? to : from + (to - from) * double(i) / double(intervals);
+            return s;
+        }
+    }  // namespace
+
+    MultiTargetInsertionPlanner::MultiTargetInsertionPlanner(const ob::SpaceInformationPtr &si)
+      : ob::Planner(si, "MultiTargetInsertion"), plan_(Plan::infeasible("not solved yet")), bestDamage_(kInfinity)
+    {
+        specs_.approximateSolutions = true;
+        specs_.directed = true;
+        declareParam<unsigned>("rotation_samples", this, &MultiTargetInsertionPlanner::setRotationSamples,
+                               &MultiTargetInsertionPlanner::getRotationSamples, "1:100000");
+        declareParam<bool>("reachability_filter", this, &MultiTargetInsertionPlanner::setReachabilityFilter,
+                           &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
+        declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
+                               &MultiTargetInsertionPlanner::getThreads, "0:64");
+        declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
+                               &MultiTargetInsertionPlanner::getPortGridX, "1:1000");
+        declareParam<unsigned>("port_grid_y", this, &MultiTargetInsertionPlanner::setPortGridY,
+                               &MultiTargetInsertionPlanner::getPortGridY, "1:1000");
+        addPlannerProgressProperty("best tissue damage REAL", [this] { return ompl::toString(getBestDamage()); });
+        addPlannerProgressProperty("ports searched INTEGER",
+                                   [this] { return std::to_string(getPortsSearched()); });
+    }
+
+    MultiTargetInsertionPlanner::~MultiTargetInsertionPlanner()
+    {
+        freeTreeStates();
+    }
+
+    void MultiTargetInsertionPlanner::setup()
+    {
+        ob::Planner::setup();
+        if (dynamic_cast<const NeedleStateSpace *>(si_->getStateSpace().get()) == nullptr)
+            throw ompl::Exception(getName(), "the state space must be a needleplan::NeedleStateSpace");
+    }
+
+    void MultiTargetInsertionPlanner::clear()
+    {
+        ob::Planner::clear();
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::resetSearch()
+    {
+        sweep_.reset();
+        search_.reset();
+        validator_.reset();
+        chain_.reset();
+        plan_ = Plan::infeasible("not solved yet");
+        bestDamage_ = kInfinity;
+        freeTreeStates();
+    }
+
+    void MultiTargetInsertionPlanner::setPortRegion(const PortGrid &ports)
+    {
+        portRegion_ = ports;
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::clearPortRegion()
+    {
+        portRegion_.reset();
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::setRotationSamples(unsigned samples)
+    {
+        if (samples < 1)
+            throw ompl::Exception(getName(), "rotation_samples must be >= 1");
+        rotationSamples_ = samples;
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::setReachabilityFilter(bool on)
+    {
+        reachabilityFilter_ = on;
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::setThreads(unsigned threads)
+    {
+        threads_ = threads;
+    }
+
+    void MultiTargetInsertionPlanner::setPortGridX(unsigned nx)
+    {
+        if (nx < 1)
+            throw ompl::Exception(getName(), "port_grid_x must be >= 1");
+        gridX_ = nx;
+        if (portRegion_)
+            portRegion_->nx = nx;
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::setPortGridY(unsigned ny)
+    {
+        if (ny < 1)
+            throw ompl::Exception(getName(), "port_grid_y must be >= 1");
+        gridY_ = ny;
+        if (portRegion_)
+            portRegion_->ny = ny;
+        resetSearch();
+    }
+
+    unsigned MultiTargetInsertionPlanner::getPortGridX() const
+    {
+        return unsigned(portRegion_ ? portRegion_->nx : gridX_);
+    }
+
+    unsigned MultiTargetInsertionPlanner::getPortGridY() const
+    {
+        return unsigned(portRegion_ ? portRegion_->ny : gridY_);
+    }
+
+    std::size_t MultiTargetInsertionPlanner::getPortsSearched() const
+    {
+        return sweep_ ? sweep_->searched() : 0;
+    }
+
+    std::size_t MultiTargetInsertionPlanner::getPortCount() const
+    {
+        return sweep_ ? sweep_->ports().size() : 0;
+    }
+
+    bool MultiTargetInsertionPlanner::prepare(ob::PlannerStatus &failure)
+    {
+        const auto &space = *si_->getStateSpace()->as<NeedleStateSpace>();
+        const std::optional<std::vector<Eigen::Vector3d>> targets = targetsOf(pdef_->getGoal().get());
+        if (!targets)
+        {
+            OMPL_ERROR("%s: the goal must be a MultiTargetGoal, GoalState or GoalStates", getName().c_str());
+            failure = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+            return false;
+        }
+        if (targets->empty() || targets->size() > kMaxTargets || hasCoincidentTargets(*targets, space.getRadius()))
+        {
+            OMPL_ERROR("%s: the goal needs 1 to %zu distinct targets", getName().c_str(), kMaxTargets);
+            failure = ob::PlannerStatus::INVALID_GOAL;
+            return false;
+        }
+        std::vector<Eigen::Vector3d> ports;
+        double skinZ = -kInfinity;
+        if (portRegion_)
+        {
+            for (std::size_t p = 0; p < portRegion_->size(); ++p)
+                ports.push_back(portRegion_->port(p));
+            skinZ = portRegion_->z;
+        }
+        else
+            for (unsigned i = 0; i < pdef_->getStartStateCount(); ++i)
+                ports.push_back(positionOf(pdef_->getStartState(i)));
+        if (ports.empty())
+        {
+            OMPL_ERROR("%s: no candidate port: set a port region or add start states", getName().c_str());
+            failure = ob::PlannerStatus::INVALID_START;
+            return false;
+        }
+        SearchSettings settings;
+        settings.rotationSamples = rotationSamples_;
+        settings.reachabilityFilter = reachabilityFilter_;
+        settings.threads = threads_;
+        validator_ = std::make_unique<SpaceInformationArcValidator>(si_, skinZ);
+        search_ = std::make_unique<MultiTargetSearch>(space.getRadius(), *targets, validator_.get(), settings);
+        sweep_ = std::make_unique<PortSweep>(*search_, std::move(ports));
+        return true;
+    }
+
+    ob::PlannerStatus MultiTargetInsertionPlanner::solve(const ob::PlannerTerminationCondition &ptc)
+    {
+        if (!setup_)
+            setup();
+        if (!pdef_ || !pdef_->getGoal())
+        {
+            OMPL_ERROR("%s: no problem definition or no goal", getName().c_str());
+            return ob::PlannerStatus::INVALID_GOAL;
+        }
+        ob::PlannerStatus failure;
+        if (!sweep_ && !prepare(failure))
+            return failure;
+
+        OMPL_INFORM("%s: searching %zu of %zu ports", getName().c_str(), sweep_->ports().size() - sweep_->searched(),
+                    sweep_->ports().size());
+        sweep_->advance(threads_, [&ptc] { return bool(ptc); },
+                        [this](std::size_t, std::size_t, double best) { bestDamage_ = best; });
+        adoptBest();
+        const bool complete = sweep_->complete();
+        if (!chain_)
+        {
+            if (!complete)
+                return ob::PlannerStatus::TIMEOUT;
+            plan_ = Plan::infeasible("every candidate port was searched: no port, target order and first arc "
+                                     "reaches every target along valid arcs.");
+            OMPL_INFORM("%s: %s", getName().c_str(), plan_.reason.c_str());
+            return ob::PlannerStatus::ABORT;
+        }
+        pdef_->addSolutionPath(pathOf(*chain_), !complete, 0.0, getName());
+        OMPL_INFORM("%s: tissue damage %.9g after %zu of %zu ports", getName().c_str(), plan_.tissueDamage,
+                    sweep_->searched(), sweep_->ports().size());
+        return ob::PlannerStatus(true, !complete);
+    }
+
+    void MultiTargetInsertionPlanner::adoptBest()
+    {
+        const std::optional<std::size_t> best = sweep_->bestPort();
+        if (!best)
+            return;
+        chain_ = sweep_->chainAt(*best);
+        plan_ = Plan::fromChain(*chain_);
+        bestDamage_ = chain_->damage();
+        buildTree(*chain_);
+    }
+
+    std::shared_ptr<og::PathGeometric> MultiTargetInsertionPlanner::pathOf(const InsertionChain &chain) const
+    {
+        auto path = std::make_shared<og::PathGeometric>(si_);
+        ob::State *state = si_->allocState();
+        auto append = [&](const TipFrame &frame) {
+            NeedleStateSpace::setTipFrame(state, frame);
+            path->append(state);
+        };
+        const double spacing = si_->getStateSpace()->getLongestValidSegmentLength();
+        for (std::size_t k = 0; k < chain.arcs.size(); ++k)
+        {
+            const Arc &arc = chain.arcs[k];
+            // Insert (the arc's start is the port, or the spun state at the turning point) ...
+            for (double s : samplesAlong(arc, 0.0, arc.angle, spacing))
+                append(arc.frameAt(s));
+            if (k + 1 == chain.arcs.size())
+                break;
+            // ... retract along the channel just cut back to the turning point, then spin there.
+            const std::vector<double> back = samplesAlong(arc, arc.angle, chain.turnParams[k], spacing);
+            for (std::size_t i = 1; i < back.size(); ++i)
+                append(arc.frameAt(back[i]));
+        }
+        si_->freeState(state);
+        return path;
+    }
+
+    void MultiTargetInsertionPlanner::freeTreeStates()
+    {
+        for (ob::State *state : treeStates_)
+            si_->freeState(state);
+        treeStates_.clear();
+        treeEdges_.clear();
+        treeTargets_.clear();
+    }
+
+    void MultiTargetInsertionPlanner::buildTree(const InsertionChain &chain)
+    {
+        // Vertices: the port, each turning point (where the insertion branches), each target;
+        // edges: the pieces of arc between them, weighted by their length.
+        freeTreeStates();
+        auto vertex = [this](const TipFrame &frame) {
+            treeStates_.push_back(si_->allocState());
+            NeedleStateSpace::setTipFrame(treeStates_.back(), frame);
+            return treeStates_.size() - 1;
+        };
+        std::size_t from = vertex(chain.arcs[0].frameAt(0.0));
+        for (std::size_t k = 0; k < chain.arcs.size(); ++k)
+        {
+            const Arc &arc = chain.arcs[k];
+            const double turn = k + 1 < chain.arcs.size() ? chain.turnParams[k] : 0.0;
+            std::size_t branch = from;
+            if (k + 1 < chain.arcs.size())
+            {
+                branch = vertex(arc.frameAt(turn));
+                treeEdges_.push_back({from, branch, arc.radius * turn});
+            }
+            const std::size_t target = vertex(arc.frameAt(arc.angle));
+            treeEdges_.push_back({branch, target, arc.radius * (arc.angle - turn)});
+            treeTargets_.push_back(target);
+            from = branch;
+        }
+    }
+
+    void MultiTargetInsertionPlanner::getPlannerData(ob::PlannerData &data) const
+    {
+        ob::Planner::getPlannerData(data);
+        if (treeStates_.empty())
+            return;
+        std::vector<unsigned> index(treeStates_.size());
+        for (std::size_t v = 0; v < treeStates_.size(); ++v)
+        {
+            const ob::PlannerDataVertex vertex(treeStates_[v]);
+            const bool isTarget = std::find(treeTargets_.begin(), treeTargets_.end(), v) != treeTargets_.end();
+            index[v] = v == 0 ? data.addStartVertex(vertex) : isTarget ? data.addGoalVertex(vertex) : data.addVertex(vertex);
+        }
+        for (const TreeEdge &edge : treeEdges_)
+            data.addEdge(index[edge.from], index[edge.to], ob::PlannerDataEdge(), ob::Cost(edge.length));
+    }
+}  // namespace needleplan

@@ -1,0 +1,31 @@
+#ifndef NEEDLEPLAN_STATESPACES_NEEDLE_CONTROL_SPACE_H
+#define NEEDLEPLAN_STATESPACES_NEEDLE_CONTROL_SPACE_H
+
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+
+namespace needleplan
+{
+    /** \brief The controls of a bevel-tip needle (Webster et al.'s unicycle model), for OMPL's
+        control planners: control[INSERTION_SPEED] is the insertion speed (arc length per unit
+        of time; negative moves the tip backwards along the same screw) and control[SPIN_RATE]
+        the spin rate about the heading (radians per unit of time, right-hand rule).
+
+        The default bounds allow forward insertion only, [0, maxSpeed], so that every motion cuts
+        new channel and a tree of motions is a tree of channels (reaching a tree node again is a
+        retraction along its channel); widen them with setBounds() for signed speeds. */
+    class NeedleControlSpace : public ompl::control::RealVectorControlSpace
+    {
+    public:
+        /** \brief Index of the insertion speed. */
+        static constexpr unsigned INSERTION_SPEED = 0;
+        /** \brief Index of the spin rate. */
+        static constexpr unsigned SPIN_RATE = 1;
+
+        /** \brief Controls over \e stateSpace (a NeedleStateSpace) with speeds in [0, \e maxSpeed]
+            and spin rates in [-\e maxSpinRate, \e maxSpinRate]. */
+        NeedleControlSpace(const ompl::base::StateSpacePtr &stateSpace, double maxSpeed = 1.0,
+                           double maxSpinRate = 3.14159265358979323846);
+    };
+}  // namespace needleplan
+
+#endif

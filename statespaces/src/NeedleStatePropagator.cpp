@@ -1,0 +1,27 @@
+#include "needleplan/statespaces/NeedleStatePropagator.h"
+
+#include "needleplan/statespaces/NeedleControlSpace.h"
+#include "needleplan/statespaces/NeedleStateSpace.h"
+
+#include <ompl/util/Exception.h>
+
+namespace needleplan
+{
+    NeedleStatePropagator::NeedleStatePropagator(const ompl::control::SpaceInformationPtr &si)
+      : ompl::control::StatePropagator(si)
+      , space_(dynamic_cast<const NeedleStateSpace *>(si->getStateSpace().get()))
+    {
+        if (space_ == nullptr)
+            throw ompl::Exception("NeedleStatePropagator: the state space must be a NeedleStateSpace");
+    }
+
+    void NeedleStatePropagator::propagate(const ompl::base::State *state, const ompl::control::Control *control,
+                                          double duration, ompl::base::State *result) const
+    {
+        const double *u = control->as<ompl::control::RealVectorControlSpace::ControlType>()->values;
+        TipFrame tip = NeedleStateSpace::getTipFrame(state);
+        tip.screw(u[NeedleControlSpace::INSERTION_SPEED] * duration, 1.0 / space_->getRadius(),
+                  u[NeedleControlSpace::SPIN_RATE] * duration);
+        NeedleStateSpace::setTipFrame(result, tip);
+    }
+}  // namespace needleplan

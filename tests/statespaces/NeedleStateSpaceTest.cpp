@@ -1,0 +1,165 @@
+// NeedleStateSpace: OMPL's sanity checks, the frame convention, and interpolation along the
+// real arc, checked against the geometry core's exact motions.
+#include "needleplan/geometry/Angles.h"
+#include "needleplan/statespaces/NeedleStateSpace.h"
+#include "support/OmplSetup.h"
+#include "support/RandomGeometry.h"
+
+#include <gtest/gtest.h>
+
+#include <ompl/base/ScopedState.h>
+
+#include <limits>
+
+using namespace needleplan;
+using testing_support::RandomGeometry;
+namespace ob = ompl::base;
+
+namespace
+{
+    double frameGap(const TipFrame &a, const TipFrame &b)
+    {
+        return (a.position() - b.position()).norm() + (a.heading() - b.heading()).norm() +
+               (a.bevel() - b.bevel()).norm();
+    }
+
+    TipFrame randomFrame(RandomGeometry &random)
+    {
+        const Eigen::Vector3d heading = random.unit();
+        return TipFrame(random.point(1.0), heading, heading.cross(random.unit()));
+    }
+
+    class NeedleSpaceTest : public ::testing::TestWithParam<bool>
+    {
+    protected:
+        std::shared_ptr<NeedleStateSpace> space_ =
+            testing_support::needleSpace(1.5, GetParam(), Eigen::Vector3d::Constant(-2), Eigen::Vector3d::Constant(2));
+    };
+}  // namespace
+
+TEST_P(NeedleSpaceTest, PassesOmplSanityChecks)
+{
+    space_->setup();
+    EXPECT_NO_THROW(space_->sanityChecks());
+    EXPECT_FALSE(space_->isMetricSpace());
+    EXPECT_FALSE(space_->hasSymmetricDistance());
+    EXPECT_FALSE(space_->hasSymmetricInterpolate());
+}
+
+TEST_P(NeedleSpaceTest, EachDisabledSanityCheckReallyCannotHold)
+{
+    space_->setup();
+    const unsigned disabled = ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC | ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY |
+                              ob::StateSpace::STATESPACE_DISTANCE_BOUND | ob::StateSpace::STATESPACE_INTERPOLATION;
+    for (unsigned check : {ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC, ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY,
+                           ob::StateSpace::STATESPACE_DISTANCE_BOUND, ob::StateSpace::STATESPACE_INTERPOLATION})
+        EXPECT_THROW(space_->StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
+                                                      std::numeric_limits<float>::epsilon(), ~disabled | check),
+                     ompl::Exception)
+            << "check " << check << " holds after all: enable it";
+}
+
+TEST_P(NeedleSpaceTest, TipFrameRoundTripsThroughTheQuaternion)
+{
+    RandomGeometry random(31);
+    ob::ScopedState<> state(space_);
+    for (int i = 0; i < 200; ++i)
+    {
+        const TipFrame frame = randomFrame(random);
+        NeedleStateSpace::setTipFrame(state.get(), frame);
+        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(state.get()), frame), 1e-14);
+    }
+    // The documented convention: identity rotation = heading +z, bevel +x.
+    state->as<ob::SE3StateSpace::StateType>()->rotation().setIdentity();
+    const TipFrame identity = NeedleStateSpace::getTipFrame(state.get());
+    EXPECT_LT((identity.heading() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
+    EXPECT_LT((identity.bevel() - Eigen::Vector3d::UnitX()).norm(), 1e-15);
+}
+
+TEST_P(NeedleSpaceTest, InterpolationFollowsTheArcOfTheGeometryCore)
+{
+    RandomGeometry random(32);
+    ob::ScopedState<> from(space_), to(space_), mid(space_), end(space_);
+    for (int i = 0; i < 300; ++i)
+    {
+        // A reachable point: spin, then insert along radius R (reachable in both modes when
+        // the sweep stays below a right angle... and always for the fixed radius).
+        const TipFrame start = randomFrame(random);
+        const double spin = random.uniform(-kPi + 1e-6, kPi);
+        const double sweep = random.uniform(1e-3, GetParam() ? 0.5 * kPi : 2.0 * kPi - 1e-3);
+        TipFrame moved = start;
+        moved.spin(spin);
+        moved.insert(sweep * 1.5, 1.5);
+        NeedleStateSpace::setTipFrame(from.get(), start);
+        NeedleStateSpace::setTipFrame(to.get(), moved);
+        ASSERT_TRUE(space_->reaches(from.get(), to.get()));
+        EXPECT_NEAR(space_->distance(from.get(), to.get()), sweep * 1.5, 1e-8);
+
+        space_->interpolate(from.get(), to.get(), 0.0, end.get());
+        EXPECT_TRUE(space_->equalStates(end.get(), from.get()));
+        space_->interpolate(from.get(), to.get(), 1.0, end.get());
+        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(end.get()), moved), 1e-8);
+
+        const double t = random.uniform(0.01, 0.99);
+        space_->interpolate(from.get(), to.get(), t, mid.get());
+        TipFrame partial = start;
+        partial.spin(spin);
+        partial.insert(t * sweep * 1.5, 1.5);
+        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(mid.get()), partial), 1e-8);
+        // Along the arc distances add up, and the rest of the way needs no further spin.
+        EXPECT_NEAR(space_->distance(from.get(), mid.get()) + space_->distance(mid.get(), to.get()),
+                    space_->distance(from.get(), to.get()), 1e-8);
+        EXPECT_NEAR(space_->steer(mid.get(), to.get()).spin, 0.0, 1e-7);
+        // Interpolating in place (overlapping memory), as OMPL's planners do.
+        space_->copyState(end.get(), from.get());
+        space_->interpolate(end.get(), to.get(), t, end.get());
+        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(end.get()), partial), 1e-8);
+    }
+}
+
+TEST_P(NeedleSpaceTest, DistanceIsAsymmetricAndChargesTheMiss)
+{
+    ob::ScopedState<> a(space_), b(space_);
+    NeedleStateSpace::setTipFrame(a.get(), TipFrame({0, 0, 0}, {0, 0, 1}, {1, 0, 0}));
+    NeedleStateSpace::setTipFrame(b.get(), TipFrame({0, 0, 1}, {0, 0, 1}, {1, 0, 0}));
+    // Straight ahead: duty-cycled reaches it by a straight insertion; the fixed radius misses.
+    EXPECT_EQ(space_->reaches(a.get(), b.get()), GetParam());
+    if (GetParam())
+        EXPECT_NEAR(space_->distance(a.get(), b.get()), 1.0, 1e-15);
+    else
+        EXPECT_GT(space_->distance(a.get(), b.get()), 1.0);
+    // Behind the tip is never reached by a forward needle.
+    EXPECT_FALSE(space_->reaches(b.get(), a.get()));
+    EXPECT_NE(space_->distance(a.get(), b.get()), space_->distance(b.get(), a.get()));
+}
+
+TEST_P(NeedleSpaceTest, DegenerateHeadingsGiveFiniteConnections)
+{
+    ob::ScopedState<> a(space_), b(space_);
+    const std::vector<Eigen::Vector3d> axes = {Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(),
+                                               Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitY(),
+                                               Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
+    for (const Eigen::Vector3d &heading : axes)
+        for (const Eigen::Vector3d &toward : axes)
+        {
+            NeedleStateSpace::setTipFrame(a.get(), TipFrame(Eigen::Vector3d::Zero(), heading, heading.unitOrthogonal()));
+            NeedleStateSpace::setTipFrame(b.get(), TipFrame(0.8 * toward, toward, toward.unitOrthogonal()));
+            const double d = space_->distance(a.get(), b.get());
+            EXPECT_TRUE(std::isfinite(d)) << heading.transpose() << " -> " << toward.transpose();
+            space_->interpolate(a.get(), b.get(), 0.5, b.get());
+            EXPECT_TRUE(NeedleStateSpace::getTipFrame(b.get()).position().allFinite());
+        }
+}
+
+TEST(NeedleStateSpace, RejectsABadRadius)
+{
+    EXPECT_THROW(NeedleStateSpace(0.0), ompl::Exception);
+    EXPECT_THROW(NeedleStateSpace(-1.0), ompl::Exception);
+    EXPECT_THROW(NeedleStateSpace(std::nan("")), ompl::Exception);
+    NeedleStateSpace space(2.0);
+    space.params().setParam("radius", "3.5");
+    EXPECT_EQ(space.getRadius(), 3.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(FixedAndDutyCycled, NeedleSpaceTest, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool> &info) { return info.param ? "DutyCycled" : "FixedRadius"; });
