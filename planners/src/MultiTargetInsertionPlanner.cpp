@@ -10,11 +10,12 @@
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/util/Exception.h>
-#include <ompl/util/String.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 namespace needleplan
 {
@@ -26,6 +27,14 @@ namespace needleplan
         constexpr double kInfinity = std::numeric_limits<double>::infinity();
         /** The exhaustive order search enumerates n! orders. */
         constexpr std::size_t kMaxTargets = 7;
+
+        /** Every digit, so a benchmark database holds the damage the plan has. */
+        std::string fullPrecision(double value)
+        {
+            std::ostringstream out;
+            out << std::setprecision(17) << value;
+            return out.str();
+        }
 
         Eigen::Vector3d positionOf(const ob::State *state)
         {
@@ -85,7 +94,7 @@ namespace needleplan
                                &MultiTargetInsertionPlanner::getPortGridX, "1:1000");
         declareParam<unsigned>("port_grid_y", this, &MultiTargetInsertionPlanner::setPortGridY,
                                &MultiTargetInsertionPlanner::getPortGridY, "1:1000");
-        addPlannerProgressProperty("best tissue damage REAL", [this] { return ompl::toString(getBestDamage()); });
+        addPlannerProgressProperty("best tissue damage REAL", [this] { return fullPrecision(getBestDamage()); });
         addPlannerProgressProperty("ports searched INTEGER",
                                    [this] { return std::to_string(getPortsSearched()); });
     }
@@ -134,7 +143,10 @@ namespace needleplan
     void MultiTargetInsertionPlanner::setRotationSamples(unsigned samples)
     {
         if (samples < 1)
-            throw ompl::Exception(getName(), "rotation_samples must be >= 1");
+        {
+            OMPL_ERROR("%s: rotation_samples must be >= 1; keeping the current value", getName().c_str());
+            return;
+        }
         rotationSamples_ = samples;
         resetSearch();
     }
@@ -153,7 +165,10 @@ namespace needleplan
     void MultiTargetInsertionPlanner::setPortGridX(unsigned nx)
     {
         if (nx < 1)
-            throw ompl::Exception(getName(), "port_grid_x must be >= 1");
+        {
+            OMPL_ERROR("%s: port_grid_x must be >= 1; keeping the current value", getName().c_str());
+            return;
+        }
         gridX_ = nx;
         if (portRegion_)
             portRegion_->nx = nx;
@@ -163,7 +178,10 @@ namespace needleplan
     void MultiTargetInsertionPlanner::setPortGridY(unsigned ny)
     {
         if (ny < 1)
-            throw ompl::Exception(getName(), "port_grid_y must be >= 1");
+        {
+            OMPL_ERROR("%s: port_grid_y must be >= 1; keeping the current value", getName().c_str());
+            return;
+        }
         gridY_ = ny;
         if (portRegion_)
             portRegion_->ny = ny;

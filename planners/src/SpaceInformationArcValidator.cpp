@@ -5,6 +5,8 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Exception.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 

@@ -140,6 +140,7 @@ namespace
     {
         const char *name;
         PlannerFactory make;
+        double seconds{20.0};
     };
 
     class StockControlPlanner : public ::testing::TestWithParam<NamedPlanner>
@@ -165,9 +166,9 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
     const ob::PlannerPtr planner = GetParam().make(si);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    // SST keeps improving until the time is up: stop at the first exact solution.
-    const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
-        ob::timedPlannerTerminationCondition(20.0), ob::exactSolnPlannerTerminationCondition(pdef)));
+    // SST keeps improving until its time is up (it reports its solution only then), so it gets
+    // a short limit; the others stop at their first solution.
+    const ob::PlannerStatus status = planner->solve(GetParam().seconds);
     ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << GetParam().name << ": " << status.asString();
 
     // Replay the controls independently from the port and check the tip ends on the target.
@@ -186,7 +187,7 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
 INSTANTIATE_TEST_SUITE_P(
     OmplControlPlanners, StockControlPlanner,
     ::testing::Values(NamedPlanner{"RRT", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::RRT>(si); }},
-                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }},
+                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 2.0},
                       NamedPlanner{"KPIECE1",
                                    [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::KPIECE1>(si); }},
                       NamedPlanner{"EST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::EST>(si); }},

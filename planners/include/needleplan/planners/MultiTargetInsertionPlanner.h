@@ -43,7 +43,9 @@ namespace needleplan
         explicit MultiTargetInsertionPlanner(const ompl::base::SpaceInformationPtr &si);
         ~MultiTargetInsertionPlanner() override;
 
+        /** \brief Searches until every port is searched or \e ptc fires (see the class notes). */
         ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+        using ompl::base::Planner::solve;
         void clear() override;
         void setup() override;
         void getPlannerData(ompl::base::PlannerData &data) const override;
