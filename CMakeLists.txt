@@ -85,3 +85,24 @@ if(NEEDLEPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Installation: headers, libraries, the CLI and a CMake config package, so that
+# find_package(needleplan CONFIG REQUIRED) gives needleplan::needleplan.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(NEEDLEPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/needleplan)
+foreach(dir include validity/include statespaces/include planners/include)
+  install(DIRECTORY ${dir}/needleplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+install(TARGETS needleplan_core needleplan_ompl needleplan EXPORT needleplanTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS needleplan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT needleplanTargets NAMESPACE needleplan:: DESTINATION ${NEEDLEPLAN_CMAKE_DIR})
+configure_package_config_file(cmake/needleplanConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/needleplanConfig.cmake
+  INSTALL_DESTINATION ${NEEDLEPLAN_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/needleplanConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/needleplanConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/needleplanConfigVersion.cmake
+  cmake/NeedleplanOmpl.cmake DESTINATION ${NEEDLEPLAN_CMAKE_DIR})

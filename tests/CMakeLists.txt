@@ -42,3 +42,15 @@ endfunction()
 
 needleplan_ompl_test(test_statespaces statespaces/NeedleStateSpaceTest.cpp statespaces/ControlTest.cpp)
 needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp)
+
+# The consumer project, built against the installed package, and a check of the plan it wrote.
+add_test(NAME ompl_consumer_builds_and_runs
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+set_tests_properties(ompl_consumer_builds_and_runs PROPERTIES FIXTURES_SETUP consumer_plan TIMEOUT 600)
+add_executable(test_consumer consumer/ConsumerPlanTest.cpp)
+target_link_libraries(test_consumer PRIVATE needleplan_core needleplan_replay GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_consumer PRIVATE ${NEEDLEPLAN_TEST_DEFINITIONS}
+  NEEDLEPLAN_CONSUMER_PLAN="${CMAKE_CURRENT_BINARY_DIR}/consumer/plan.json")
+add_test(NAME ompl_consumer_plan_replays COMMAND test_consumer)
+set_tests_properties(ompl_consumer_plan_replays PROPERTIES FIXTURES_REQUIRED consumer_plan)
