@@ -3,3 +3,9 @@ target_link_libraries(map_benchmark PRIVATE needleplan_core)
 target_compile_options(map_benchmark PRIVATE ${NEEDLEPLAN_WARNINGS})
 target_compile_definitions(map_benchmark PRIVATE
   NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")
+
+add_executable(ompl_planner_benchmark ompl_planner_benchmark.cpp)
+target_link_libraries(ompl_planner_benchmark PRIVATE needleplan_ompl)
+target_compile_options(ompl_planner_benchmark PRIVATE ${NEEDLEPLAN_WARNINGS})
+target_compile_definitions(ompl_planner_benchmark PRIVATE
+  NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")
