@@ -15,9 +15,6 @@ namespace needleplan
 {
     namespace
     {
-        constexpr double kInfinity = std::numeric_limits<double>::infinity();
-        /** extend()'s answer when no arc of the branch was found blocked. */
-        constexpr std::size_t kAllValid = std::numeric_limits<std::size_t>::max();
 
         std::vector<std::vector<int>> allOrders(std::size_t n)
         {
@@ -43,38 +40,27 @@ namespace needleplan
         }
     }  // namespace
 
-    /** The chain being grown depth-first, which of its arcs are known valid, and the best
-        complete chain so far. */
-    struct MultiTargetSearch::Branch
+    /** Every complete chain from one port for one order, as a tree of arcs: node k's arc
+        starts at a turning point on its parent's arc (or at the port, for a root). */
+    struct MultiTargetSearch::CandidateTree
     {
-        InsertionChain current;
-        std::vector<char> validated;
-        double cost{0.0};
-        InsertionChain best;
-        double bestCost{kInfinity};
+        struct Node
+        {
+            Arc arc;
+            int parent{-1};
+            double turnParam{0.0};  // on the parent's arc
+            double spin{0.0};       // at that turning point
+            double cost{0.0};       // inserted length from the port to this arc's end
+            double rotation{0.0};   // of the root's first arc
+            signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
+        };
+        std::vector<Node> nodes;
+        std::vector<int> leaves;  // complete chains, in the order found
 
-        void start(const Arc &first, double rotation)
+        int add(Node node)
         {
-            current.arcs.assign(1, first);
-            current.rotation = rotation;
-            validated.assign(1, 0);
-            cost = first.length();
-        }
-        void push(const TurningPoint &tp, double newCost)
-        {
-            current.arcs.push_back(tp.next);
-            current.turnParams.push_back(tp.s);
-            current.spins.push_back(tp.spin);
-            validated.push_back(0);
-            cost = newCost;
-        }
-        void pop(double oldCost)
-        {
-            current.arcs.pop_back();
-            current.turnParams.pop_back();
-            current.spins.pop_back();
-            validated.pop_back();
-            cost = oldCost;
+            nodes.push_back(std::move(node));
+            return int(nodes.size()) - 1;
         }
     };
 
@@ -88,46 +74,60 @@ namespace needleplan
     {
     }
 
-    std::size_t MultiTargetSearch::extend(Branch &branch, std::size_t depth) const
+    void MultiTargetSearch::grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const
     {
-        const std::vector<int> &order = branch.current.order;
         if (depth + 1 == order.size())
-            return acceptIfValid(branch);
-        const Arc arc = branch.current.arcs[depth];
+        {
+            tree.leaves.push_back(node);
+            return;
+        }
+        const Arc arc = tree.nodes[std::size_t(node)].arc;
+        const double cost = tree.nodes[std::size_t(node)].cost;
+        const double rotation = tree.nodes[std::size_t(node)].rotation;
         const Eigen::Vector3d &target = targets_[order[depth + 1]];
         if (settings_.reachabilityFilter && !mayReach(arc, target))
-            return kAllValid;
+            return;
         for (const TurningPoint &tp : findTurningPoints(arc, target))
-        {
-            const double cost = branch.cost + tp.next.length();
-            // Later arcs only add length, so a branch already as long as the best cannot win.
-            if (!allowedForwardAngle(tp.next) || cost >= branch.bestCost)
-                continue;
-            const double before = branch.cost;
-            branch.push(tp, cost);
-            const std::size_t blocked = extend(branch, depth + 1);
-            branch.pop(before);
-            if (blocked <= depth)
-                return blocked;  // this arc or an earlier one is blocked: so is every branch of it
-        }
-        return kAllValid;
+            if (allowedForwardAngle(tp.next))
+                grow(tree, tree.add({tp.next, node, tp.s, tp.spin, cost + tp.next.length(), rotation}), order, depth + 1);
     }
 
-    std::size_t MultiTargetSearch::acceptIfValid(Branch &branch) const
+    bool MultiTargetSearch::isChainValid(CandidateTree &tree, int leaf) const
     {
-        // Validity is checked last and once per arc: only a chain that would become the best
-        // pays for it, and an arc found blocked cuts off every branch grown from it.
-        for (std::size_t k = 0; k < branch.current.arcs.size(); ++k)
+        // Each arc is checked at most once (chains share their first arcs) and only for chains
+        // that could be the answer, cheapest first.
+        for (int n = leaf; n >= 0; n = tree.nodes[std::size_t(n)].parent)
         {
-            if (branch.validated[k])
-                continue;
-            if (validator_ != nullptr && !validator_->isArcValid(branch.current.arcs[k]))
-                return k;
-            branch.validated[k] = 1;
+            CandidateTree::Node &node = tree.nodes[std::size_t(n)];
+            if (node.valid < 0)
+                node.valid = validator_ == nullptr || validator_->isArcValid(node.arc) ? 1 : 0;
+            if (node.valid == 0)
+                return false;
         }
-        branch.bestCost = branch.cost;
-        branch.best = branch.current;
-        return kAllValid;
+        return true;
+    }
+
+    InsertionChain MultiTargetSearch::chainOf(const CandidateTree &tree, int leaf, const Eigen::Vector3d &port,
+                                              const std::vector<int> &order) const
+    {
+        std::vector<const CandidateTree::Node *> path;
+        for (int n = leaf; n >= 0; n = tree.nodes[std::size_t(n)].parent)
+            path.push_back(&tree.nodes[std::size_t(n)]);
+        std::reverse(path.begin(), path.end());
+        InsertionChain chain;
+        chain.port = port;
+        chain.order = order;
+        chain.rotation = path.front()->rotation;
+        for (std::size_t k = 0; k < path.size(); ++k)
+        {
+            chain.arcs.push_back(path[k]->arc);
+            if (k > 0)
+            {
+                chain.turnParams.push_back(path[k]->turnParam);
+                chain.spins.push_back(path[k]->spin);
+            }
+        }
+        return chain;
     }
 
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
@@ -138,23 +138,27 @@ namespace needleplan
                                                        : FirstArcFamily(port, first, radius_);
         if (!family.exists())
             return std::nullopt;
-        Branch branch;
-        branch.current.port = port;
-        branch.current.order = order;
-        branch.current.arcs.reserve(order.size());
+        // Enumerate every chain (closed-form turning points make that as cheap as pruning
+        // would), then validate in order of damage: the first valid one is the answer, and
+        // arcs of cheaper chains that turned out blocked are never checked twice.
+        CandidateTree tree;
         const unsigned n = settings_.rotationSamples;
-        for (unsigned k = 0; k < n && family.arcLength() < branch.bestCost; ++k)
+        for (unsigned k = 0; k < n; ++k)
         {
             const double alpha = 2.0 * kPi * double(k) / double(n);
             const Arc arc = family.arcAt(alpha);
-            if (!entersTissue(arc))
-                continue;
-            branch.start(arc, alpha);
-            extend(branch, 0);
+            if (entersTissue(arc))
+                grow(tree, tree.add({arc, -1, 0.0, 0.0, arc.length(), alpha}), order, 0);
         }
-        if (branch.bestCost == kInfinity)
-            return std::nullopt;
-        return branch.best;
+        std::vector<int> ranked = tree.leaves;
+        // Ties keep the chain found first (rotation index, then turning point in increasing s).
+        std::stable_sort(ranked.begin(), ranked.end(), [&tree](int a, int b) {
+            return tree.nodes[std::size_t(a)].cost < tree.nodes[std::size_t(b)].cost;
+        });
+        for (int leaf : ranked)
+            if (isChainValid(tree, leaf))
+                return chainOf(tree, leaf, port, order);
+        return std::nullopt;
     }
 
     SearchResult MultiTargetSearch::run(const PortGrid &grid) const

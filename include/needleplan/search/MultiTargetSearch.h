@@ -29,9 +29,11 @@ namespace needleplan
         for the one after; the least total inserted length wins.
 
         Arcs after the first have a forward angle in (0, pi); the first is the minor arc, its
-        heading at the port pointing to increasing z. Ties keep the first found (rotation index,
-        then turning point in increasing s, then order, then port index), so results are
-        deterministic and independent of the thread count. */
+        heading at the port pointing to increasing z. Every chain is enumerated, then validated
+        cheapest first, so only the chains that could be the answer pay for collision checks.
+        Ties keep the first found (rotation index, then turning point in increasing s, then
+        order, then port index), so results are deterministic and independent of the thread
+        count. */
     class MultiTargetSearch
     {
     public:
@@ -53,12 +55,13 @@ namespace needleplan
         }
 
     private:
-        struct Branch;
-        /** Grows the branch from its arc at \e depth; returns the depth of an arc found
-            blocked, or the largest size_t if none was. */
-        std::size_t extend(Branch &branch, std::size_t depth) const;
-        /** Makes the complete branch the best if all its arcs are valid; returns as extend. */
-        std::size_t acceptIfValid(Branch &branch) const;
+        struct CandidateTree;
+        /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree. */
+        void grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const;
+        /** Checks the arcs of one complete chain, each at most once per tree. */
+        bool isChainValid(CandidateTree &tree, int leaf) const;
+        InsertionChain chainOf(const CandidateTree &tree, int leaf, const Eigen::Vector3d &port,
+                               const std::vector<int> &order) const;
 
         double radius_;
         std::vector<Eigen::Vector3d> targets_;
