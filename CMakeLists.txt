@@ -15,6 +15,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(assimp REQUIRED)
+find_package(fcl 0.7 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NeedleplanOmpl)
 
@@ -26,16 +28,17 @@ add_library(needleplan_core
   src/geometry/Arc.cpp
   src/geometry/TipFrame.cpp
   src/geometry/PointSteering.cpp
+  src/geometry/TriangleMesh.cpp
   src/geometry/FirstArcFamily.cpp
   src/geometry/TurningPoint.cpp
   src/geometry/ReachabilityTori.cpp
   src/plan/Plan.cpp
   src/plan/PlanWriter.cpp
   src/plan/ProblemReader.cpp
+  src/plan/MeshReader.cpp
   src/search/DamageMaps.cpp
   src/search/IndependentInsertions.cpp
   src/search/MultiTargetSearch.cpp
-  src/search/ProblemSolver.cpp
   src/search/PortSweep.cpp
   validity/src/AnalyticArcValidator.cpp
 )
@@ -43,7 +46,7 @@ target_include_directories(needleplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/validity/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
 target_compile_options(needleplan_core PRIVATE ${NEEDLEPLAN_WARNINGS})
 set_target_properties(needleplan_core PROPERTIES OUTPUT_NAME needleplan_core EXPORT_NAME core
   POSITION_INDEPENDENT_CODE ON)
@@ -62,7 +65,7 @@ target_include_directories(needleplan_ompl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/statespaces/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/planners/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(needleplan_ompl PUBLIC needleplan_core needleplan::OMPL)
+target_link_libraries(needleplan_ompl PUBLIC needleplan_fcl needleplan::OMPL)
 target_compile_options(needleplan_ompl PRIVATE ${NEEDLEPLAN_WARNINGS})
 set_target_properties(needleplan_ompl PROPERTIES OUTPUT_NAME needleplan_ompl EXPORT_NAME ompl
   POSITION_INDEPENDENT_CODE ON)
@@ -70,11 +73,23 @@ add_library(needleplan::ompl ALIAS needleplan_ompl)
 
 # Everything, for users: find_package(needleplan) gives needleplan::needleplan.
 add_library(needleplan INTERFACE)
-target_link_libraries(needleplan INTERFACE needleplan_core needleplan_ompl)
+target_link_libraries(needleplan INTERFACE needleplan_core needleplan_fcl needleplan_ompl)
 add_library(needleplan::needleplan ALIAS needleplan)
 
+# The FCL validity layer (boxes, meshes, capsule chains) and the problem solver composing it.
+add_library(needleplan_fcl
+  validity/src/ObstacleEnvironment.cpp
+  validity/src/FclArcValidator.cpp
+  src/solver/ProblemSolver.cpp
+)
+target_link_libraries(needleplan_fcl PUBLIC needleplan_core PRIVATE fcl)
+target_compile_options(needleplan_fcl PRIVATE ${NEEDLEPLAN_WARNINGS})
+set_target_properties(needleplan_fcl PROPERTIES OUTPUT_NAME needleplan_fcl EXPORT_NAME fcl
+  POSITION_INDEPENDENT_CODE ON)
+add_library(needleplan::fcl ALIAS needleplan_fcl)
+
 add_executable(needleplan_cli src/cli/main.cpp src/cli/Summary.cpp)
-target_link_libraries(needleplan_cli PRIVATE needleplan_core Boost::program_options)
+target_link_libraries(needleplan_cli PRIVATE needleplan_fcl Boost::program_options)
 target_compile_options(needleplan_cli PRIVATE ${NEEDLEPLAN_WARNINGS})
 set_target_properties(needleplan_cli PROPERTIES OUTPUT_NAME needleplan)
 
@@ -94,7 +109,7 @@ set(NEEDLEPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/needleplan)
 foreach(dir include validity/include statespaces/include planners/include)
   install(DIRECTORY ${dir}/needleplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
-install(TARGETS needleplan_core needleplan_ompl needleplan EXPORT needleplanTargets
+install(TARGETS needleplan_core needleplan_fcl needleplan_ompl needleplan EXPORT needleplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,5 +1,5 @@
 add_executable(map_benchmark map_benchmark.cpp)
-target_link_libraries(map_benchmark PRIVATE needleplan_core)
+target_link_libraries(map_benchmark PRIVATE needleplan_fcl)
 target_compile_options(map_benchmark PRIVATE ${NEEDLEPLAN_WARNINGS})
 target_compile_definitions(map_benchmark PRIVATE
   NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")

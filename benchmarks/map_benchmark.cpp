@@ -4,7 +4,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/validity/AnalyticArcValidator.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 
 #include <algorithm>
 #include <chrono>

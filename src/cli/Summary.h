@@ -2,7 +2,7 @@
 #define NEEDLEPLAN_CLI_SUMMARY_H
 
 #include "needleplan/plan/Problem.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 
 #include <ostream>
 

@@ -3,7 +3,7 @@
 
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 
 #include <boost/program_options.hpp>
 

@@ -1,5 +1,7 @@
 #include "needleplan/plan/ProblemReader.h"
 
+#include "needleplan/plan/MeshReader.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -352,7 +354,39 @@ namespace needleplan
             return box;
         }
 
-        void readObstacles(const Field &f, Problem &problem)
+        /** A target inside an obstacle can never be reached: name both. */
+        template <typename Inside>
+        void checkTargetsOutside(const Field &targets, const Problem &p, const Field &obstacle, Inside inside)
+        {
+            for (std::size_t i = 0; i < p.targets.size(); ++i)
+                if (inside(p.targets[i]))
+                    throw ProblemError("field '" + targets.at(i).path() + " " + formatPoint(p.targets[i]) +
+                                       "': lies inside " + obstacle.path());
+        }
+
+        MeshObstacle readMesh(const Field &o, const std::filesystem::path &baseDirectory)
+        {
+            const Field file = o.at("file");
+            const std::string name = file.string();
+            if (name.empty())
+                file.fail("must name a mesh file (STL or OBJ)");
+            const std::filesystem::path path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
+                                                                                         : baseDirectory / name;
+            MeshObstacle mesh;
+            mesh.file = path.lexically_normal().string();
+            try
+            {
+                mesh.mesh = readMeshFile(mesh.file);
+            }
+            catch (const MeshError &e)
+            {
+                file.fail(printable(e.what()));
+            }
+            return mesh;
+        }
+
+        void readObstacles(const Field &f, const Field &targets, Problem &problem,
+                           const std::filesystem::path &baseDirectory)
         {
             const std::size_t n = f.arraySize(0, 100000);
             for (std::size_t i = 0; i < n; ++i)
@@ -364,11 +398,25 @@ namespace needleplan
                 if (type == "sphere")
                 {
                     o.object({"type", "center", "radius"});
-                    problem.spheres.push_back({o.at("center").point(), o.at("radius").positive()});
+                    const Sphere sphere{o.at("center").point(), o.at("radius").positive()};
+                    checkTargetsOutside(targets, problem, o,
+                                        [&](const Eigen::Vector3d &t) { return (t - sphere.center).norm() <= sphere.radius; });
+                    problem.spheres.push_back(sphere);
                 }
-                else if (type == "box" || type == "mesh")
-                    o.at("type").fail("'" + type + "' obstacles need the FCL validity layer, which is not built yet; "
-                                      "use spheres");
+                else if (type == "box")
+                {
+                    o.object({"type", "min", "max"});
+                    const AlignedBox box = readBox(o, "min", "max");
+                    checkTargetsOutside(targets, problem, o, [&](const Eigen::Vector3d &t) { return box.contains(t); });
+                    problem.boxes.push_back(box);
+                }
+                else if (type == "mesh")
+                {
+                    o.object({"type", "file"});
+                    MeshObstacle mesh = readMesh(o, baseDirectory);
+                    checkTargetsOutside(targets, problem, o, [&](const Eigen::Vector3d &t) { return mesh.mesh.contains(t); });
+                    problem.meshes.push_back(std::move(mesh));
+                }
                 else
                     o.at("type").fail("unknown obstacle type '" + printable(type) + "' (expected sphere, box or mesh)");
             }
@@ -421,13 +469,10 @@ namespace needleplan
                 for (std::size_t j = 0; j < i; ++j)
                     if ((t - p.targets[j]).norm() <= coincident)
                         throw ProblemError("field '" + name + "': coincides with targets[" + std::to_string(j) + "]");
-                for (std::size_t k = 0; k < p.spheres.size(); ++k)
-                    if ((t - p.spheres[k].center).norm() <= p.spheres[k].radius)
-                        throw ProblemError("field '" + name + "': lies inside obstacles[" + std::to_string(k) + "]");
             }
         }
 
-        Problem readDocument(const json &doc)
+        Problem readDocument(const json &doc, const std::filesystem::path &baseDirectory)
         {
             if (!doc.is_object())
                 throw ProblemError("malformed JSON for a problem: the document must be an object, not " +
@@ -436,10 +481,16 @@ namespace needleplan
             root.object({"needle", "targets", "ports", "search", "tissue", "obstacles", "reference"});
             Problem p;
             const Field needle = root.at("needle");
-            needle.object({"radius"});
+            needle.object({"radius", "diameter"});
             p.radius = needle.at("radius").positive();
             if (p.radius < kMinRadius)
                 needle.at("radius").fail("must be at least " + formatNumber(kMinRadius));
+            if (needle.has("diameter"))
+            {
+                p.needleDiameter = needle.at("diameter").number();
+                if (p.needleDiameter < 0.0 || p.needleDiameter >= p.radius)
+                    needle.at("diameter").fail("must be >= 0 and below the radius, not " + formatNumber(p.needleDiameter));
+            }
 
             const Field targets = root.at("targets");
             const std::size_t n = targets.arraySize(1, kMaxTargets);
@@ -449,10 +500,16 @@ namespace needleplan
             p.ports = readPorts(root.at("ports"));
 
             const Field search = root.at("search");
-            search.object({"rotation_samples", "reachability_filter"});
+            search.object({"rotation_samples", "reachability_filter", "collision_tolerance"});
             p.rotationSamples = unsigned(search.at("rotation_samples").integer(1, kMaxRotationSamples));
             if (search.has("reachability_filter"))
                 p.reachabilityFilter = search.at("reachability_filter").boolean();
+            if (search.has("collision_tolerance"))
+            {
+                p.collisionTolerance = search.at("collision_tolerance").positive();
+                if (p.collisionTolerance > 0.1 * p.radius)
+                    search.at("collision_tolerance").fail("must be at most R / 10 = " + formatNumber(0.1 * p.radius));
+            }
 
             if (root.has("tissue"))
             {
@@ -460,12 +517,12 @@ namespace needleplan
                 tissue.object({"min", "max"});
                 p.tissue = readBox(tissue, "min", "max");
             }
+            checkTargets(targets, p);
             if (root.has("obstacles"))
-                readObstacles(root.at("obstacles"), p);
+                readObstacles(root.at("obstacles"), targets, p, baseDirectory);
             if (root.has("reference"))
                 p.reference = readReference(root.at("reference"));
 
-            checkTargets(targets, p);
             double orders = 1.0;
             for (std::size_t i = 2; i <= n; ++i)
                 orders *= double(i);
@@ -478,14 +535,14 @@ namespace needleplan
         }
     }  // namespace
 
-    Problem parseProblem(const std::string &text, const std::string &origin)
+    Problem parseProblem(const std::string &text, const std::string &origin, const std::string &baseDirectory)
     {
         json doc;
         PathTrackingSax sax(doc);
         try
         {
             json::sax_parse(text, &sax);
-            return readDocument(doc);
+            return readDocument(doc, baseDirectory.empty() ? std::filesystem::current_path() : std::filesystem::path(baseDirectory));
         }
         catch (const ProblemError &e)
         {
@@ -501,6 +558,6 @@ namespace needleplan
             throw ProblemError(path + ": cannot open the problem file");
         std::ostringstream text;
         text << in.rdbuf();
-        return parseProblem(text.str(), path);
+        return parseProblem(text.str(), path, std::filesystem::absolute(path).parent_path().string());
     }
 }  // namespace needleplan

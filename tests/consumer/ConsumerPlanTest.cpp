@@ -2,7 +2,7 @@
 // package) wrote: it replays to every target and is the CLI's plan for Example 1.
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 #include "support/PlanChecks.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 #include "support/OmplSetup.h"
 #include "support/PathReplay.h"

@@ -1,6 +1,6 @@
 // The paper's Table I, its Fig. 11 baselines, and the search's invariants on Example 1 and 2.
 #include "needleplan/plan/ProblemReader.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 #include "support/PlanChecks.h"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/geometry/FirstArcFamily.h"
 #include "needleplan/plan/ProblemReader.h"
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 #include "support/PlanChecks.h"
 #include "support/RandomGeometry.h"
 #include "support/ReferenceRoots.h"

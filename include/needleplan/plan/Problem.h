@@ -2,15 +2,26 @@
 #define NEEDLEPLAN_PLAN_PROBLEM_H
 
 #include "needleplan/geometry/Shapes.h"
+#include "needleplan/geometry/TriangleMesh.h"
 #include "needleplan/plan/PortGrid.h"
 #include "needleplan/plan/PublishedReference.h"
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace needleplan
 {
+    /** \brief A closed triangle mesh obstacle and the file it came from. */
+    struct MeshObstacle
+    {
+        /** \brief The file, as resolved against the problem file's directory. */
+        std::string file;
+        /** \brief Its triangles (closed: every edge shared by two). */
+        TriangleMesh mesh;
+    };
+
     /** \brief A validated multi-target insertion problem (FORMATS.md, "Problem"). */
     struct Problem
     {
@@ -28,6 +39,16 @@ namespace needleplan
         std::optional<AlignedBox> tissue;
         /** \brief Spherical obstacles. */
         std::vector<Sphere> spheres;
+        /** \brief Axis-aligned box obstacles. */
+        std::vector<AlignedBox> boxes;
+        /** \brief Closed triangle mesh obstacles. */
+        std::vector<MeshObstacle> meshes;
+        /** \brief Needle diameter (0: the centre line only); obstacles must clear the whole needle. */
+        double needleDiameter{0.0};
+        /** \brief Collision tolerance: the chained capsules that check an arc against boxes and
+            meshes may flag an arc whose true clearance is below this (never miss a collision).
+            0 means the default, 1e-3 R. */
+        double collisionTolerance{0.0};
         /** \brief Published values to print beside the result (optional, display only). */
         std::optional<PublishedReference> reference;
     };

@@ -15,13 +15,16 @@ namespace needleplan
         using std::runtime_error::runtime_error;
     };
 
-    /** \brief Reads and validates a problem file (FORMATS.md plus the README's extra fields).
+    /** \brief Reads and validates a problem file (FORMATS.md plus the README's extra fields);
+        mesh obstacles are loaded, relative to the file's directory, and must be closed.
         Unknown fields, wrong types, non-finite numbers and inconsistent values throw
         ProblemError naming the field. */
     Problem readProblemFile(const std::string &path);
 
-    /** \brief Parses and validates a problem from JSON text; \e origin names it in errors. */
-    Problem parseProblem(const std::string &text, const std::string &origin = "problem");
+    /** \brief Parses and validates a problem from JSON text; \e origin names it in errors and
+        relative mesh files are looked up in \e baseDirectory (empty: the current directory). */
+    Problem parseProblem(const std::string &text, const std::string &origin = "problem",
+                         const std::string &baseDirectory = "");
 }  // namespace needleplan
 
 #endif

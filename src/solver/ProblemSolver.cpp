@@ -1,6 +1,8 @@
-#include "needleplan/search/ProblemSolver.h"
+#include "needleplan/solver/ProblemSolver.h"
 
+#include "needleplan/search/CombinedArcValidator.h"
 #include "needleplan/validity/AnalyticArcValidator.h"
+#include "needleplan/validity/FclArcValidator.h"
 
 #include <sstream>
 
@@ -26,6 +28,28 @@ namespace needleplan
         }
     }  // namespace
 
+    double collisionTolerance(const Problem &problem)
+    {
+        return problem.collisionTolerance > 0.0 ? problem.collisionTolerance : 1e-3 * problem.radius;
+    }
+
+    std::shared_ptr<const ArcValidator> makeArcValidator(const Problem &problem)
+    {
+        const double needleRadius = 0.5 * problem.needleDiameter;
+        std::vector<Sphere> spheres = problem.spheres;
+        for (Sphere &s : spheres)
+            s.radius += needleRadius;  // the centre line must clear the sphere grown by the needle
+        auto exact = std::make_shared<AnalyticArcValidator>(problem.ports.z, problem.tissue, spheres, problem.radius);
+        if (problem.boxes.empty() && problem.meshes.empty())
+            return exact;
+        std::vector<TriangleMesh> meshes;
+        for (const MeshObstacle &m : problem.meshes)
+            meshes.push_back(m.mesh);
+        auto environment = std::make_shared<ObstacleEnvironment>(std::vector<Sphere>{}, problem.boxes, std::move(meshes));
+        auto fcl = std::make_shared<FclArcValidator>(environment, needleRadius, collisionTolerance(problem));
+        return std::make_shared<CombinedArcValidator>(std::vector<std::shared_ptr<const ArcValidator>>{exact, fcl});
+    }
+
     SearchSettings settingsFor(const Problem &problem, unsigned threads)
     {
         SearchSettings settings;
@@ -37,18 +61,18 @@ namespace needleplan
 
     Solution solveProblem(const Problem &problem, unsigned threads, std::function<void(std::size_t, std::size_t)> progress)
     {
-        const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+        const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
         SearchSettings settings = settingsFor(problem, threads);
         settings.progress = std::move(progress);
-        const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
+        const MultiTargetSearch search(problem.radius, problem.targets, validator.get(), settings);
 
         Solution solution;
         solution.search = search.run(problem.ports);
         solution.plan = solution.search.best ? Plan::fromChain(*solution.search.best)
                                              : Plan::infeasible(infeasibilityReason(problem));
         solution.flexibleBaseline = independentFlexibleInsertions(problem.radius, problem.targets, problem.ports,
-                                                                  problem.rotationSamples, &validator);
-        solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, &validator);
+                                                                  problem.rotationSamples, validator.get());
+        solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, validator.get());
         return solution;
     }
 }  // namespace needleplan

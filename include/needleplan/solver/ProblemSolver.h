@@ -1,5 +1,5 @@
-#ifndef NEEDLEPLAN_SEARCH_PROBLEM_SOLVER_H
-#define NEEDLEPLAN_SEARCH_PROBLEM_SOLVER_H
+#ifndef NEEDLEPLAN_SOLVER_PROBLEM_SOLVER_H
+#define NEEDLEPLAN_SOLVER_PROBLEM_SOLVER_H
 
 #include "needleplan/plan/Plan.h"
 #include "needleplan/plan/Problem.h"
@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 
 namespace needleplan
 {
@@ -24,8 +25,16 @@ namespace needleplan
         IndependentInsertions straightBaseline;
     };
 
-    /** \brief Solves \e problem with its own validity constraints (skin, tissue box, spheres):
-        the one entry point the CLI and the OMPL planner share. \e threads = 0 uses every
+    /** \brief The validity constraints of \e problem: the skin, the tissue box and the spheres
+        in closed form (exact), boxes and meshes by FCL capsule chains (FclArcValidator, with the
+        problem's collision tolerance); obstacles must clear the needle's diameter. */
+    std::shared_ptr<const ArcValidator> makeArcValidator(const Problem &problem);
+
+    /** \brief The collision tolerance \e problem asks for (its default is 1e-3 R). */
+    double collisionTolerance(const Problem &problem);
+
+    /** \brief Solves \e problem with its own validity constraints (makeArcValidator): the one
+        entry point of the CLI. \e threads = 0 uses every
         hardware thread; \e progress is as in SearchSettings. */
     Solution solveProblem(const Problem &problem, unsigned threads = 1,
                           std::function<void(std::size_t, std::size_t)> progress = {});

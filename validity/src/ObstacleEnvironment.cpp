@@ -1,0 +1,147 @@
+#include "needleplan/validity/ObstacleEnvironment.h"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/broadphase/default_broadphase_callbacks.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <Eigen/Geometry>
+#include <limits>
+
+namespace needleplan
+{
+    namespace
+    {
+        using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+        fcl::Transform3d translation(const Eigen::Vector3d &t)
+        {
+            fcl::Transform3d transform = fcl::Transform3d::Identity();
+            transform.translation() = t;
+            return transform;
+        }
+
+        Geometry meshGeometry(const TriangleMesh &mesh)
+        {
+            auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+            std::vector<fcl::Triangle> triangles;
+            for (const Eigen::Vector3i &t : mesh.triangles)
+                triangles.emplace_back(std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2]));
+            model->beginModel();
+            model->addSubModel(mesh.vertices, triangles);
+            model->endModel();
+            return model;
+        }
+
+        /** The capsule around a - b as an FCL object (a sphere when a = b). */
+        fcl::CollisionObjectd capsuleObject(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius)
+        {
+            const Eigen::Vector3d axis = b - a;
+            const double length = axis.norm();
+            if (length == 0.0)
+                return fcl::CollisionObjectd(std::make_shared<fcl::Sphered>(radius), translation(a));
+            fcl::Transform3d pose = translation(0.5 * (a + b));
+            pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length).toRotationMatrix();
+            return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(radius, length), pose);
+        }
+
+        bool overlaps(const AlignedBox &a, const AlignedBox &b)
+        {
+            return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
+        }
+    }  // namespace
+
+    struct ObstacleEnvironment::Impl
+    {
+        std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+        std::vector<AlignedBox> bounds;
+        std::vector<TriangleMesh> meshes;  // for their insides
+        std::vector<AlignedBox> meshBounds;
+        std::vector<Sphere> spheres;
+        std::vector<AlignedBox> boxes;
+        fcl::DynamicAABBTreeCollisionManagerd manager;
+
+        void add(Geometry geometry, const fcl::Transform3d &pose, const AlignedBox &box)
+        {
+            objects.push_back(std::make_unique<fcl::CollisionObjectd>(std::move(geometry), pose));
+            objects.back()->computeAABB();
+            bounds.push_back(box);
+        }
+    };
+
+    ObstacleEnvironment::ObstacleEnvironment(std::vector<Sphere> spheres, std::vector<AlignedBox> boxes,
+                                             std::vector<TriangleMesh> meshes)
+      : impl_(std::make_unique<Impl>())
+    {
+        for (const Sphere &s : spheres)
+            impl_->add(std::make_shared<fcl::Sphered>(s.radius), translation(s.center),
+                       {s.center.array() - s.radius, s.center.array() + s.radius});
+        for (const AlignedBox &b : boxes)
+            impl_->add(std::make_shared<fcl::Boxd>(b.max - b.min), translation(0.5 * (b.min + b.max)), b);
+        for (const TriangleMesh &m : meshes)
+            impl_->add(meshGeometry(m), fcl::Transform3d::Identity(), m.bounds());
+        std::vector<fcl::CollisionObjectd *> raw;
+        for (const auto &object : impl_->objects)
+            raw.push_back(object.get());
+        impl_->manager.registerObjects(raw);
+        impl_->manager.setup();
+        impl_->spheres = std::move(spheres);
+        impl_->boxes = std::move(boxes);
+        for (const TriangleMesh &m : meshes)
+            impl_->meshBounds.push_back(m.bounds());
+        impl_->meshes = std::move(meshes);
+    }
+
+    ObstacleEnvironment::~ObstacleEnvironment() = default;
+
+    std::size_t ObstacleEnvironment::size() const
+    {
+        return impl_->objects.size();
+    }
+
+    bool ObstacleEnvironment::mayTouch(const AlignedBox &box) const
+    {
+        for (const AlignedBox &b : impl_->bounds)
+            if (overlaps(b, box))
+                return true;
+        return false;
+    }
+
+    bool ObstacleEnvironment::collidesWithCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius) const
+    {
+        fcl::CollisionObjectd capsule = capsuleObject(a, b, radius);
+        fcl::DefaultCollisionData<double> data;
+        impl_->manager.collide(&capsule, &data, fcl::DefaultCollisionFunction<double>);
+        return data.result.isCollision();
+    }
+
+    double ObstacleEnvironment::distanceToCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius) const
+    {
+        if (impl_->objects.empty())
+            return std::numeric_limits<double>::infinity();
+        if (collidesWithCapsule(a, b, radius) || contains(a))
+            return 0.0;
+        fcl::CollisionObjectd capsule = capsuleObject(a, b, radius);
+        fcl::DefaultDistanceData<double> data;
+        impl_->manager.distance(&capsule, &data, fcl::DefaultDistanceFunction<double>);
+        return std::max(0.0, data.result.min_distance);
+    }
+
+    bool ObstacleEnvironment::contains(const Eigen::Vector3d &p) const
+    {
+        for (const Sphere &s : impl_->spheres)
+            if ((p - s.center).norm() <= s.radius)
+                return true;
+        for (const AlignedBox &b : impl_->boxes)
+            if (b.contains(p))
+                return true;
+        for (std::size_t m = 0; m < impl_->meshes.size(); ++m)
+            if (impl_->meshBounds[m].contains(p) && impl_->meshes[m].contains(p))
+                return true;
+        return false;
+    }
+}  // namespace needleplan
