@@ -25,9 +25,10 @@ endfunction()
 needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.cpp geometry/TurningPointTest.cpp
   geometry/ReachabilityToriTest.cpp
   geometry/SteeringTest.cpp)
-needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp)
+needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
 needleplan_test(test_cli cli/CliTest.cpp)
+needleplan_test(test_validity validity/FclArcValidatorTest.cpp)
 
 # The pictures: the CLI's files rendered by the plotting script with Debian's matplotlib.
 add_test(NAME plots_example1

@@ -25,6 +25,100 @@ namespace replay
             return json::parse(in);
         }
 
+        /** Distance from p to the triangle abc (Ericson, Real-Time Collision Detection, 5.1.5). */
+        double pointTriangleDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                     const Eigen::Vector3d &c)
+        {
+            const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+            const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+            if (d1 <= 0 && d2 <= 0)
+                return ap.norm();
+            const Eigen::Vector3d bp = p - b;
+            const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+            if (d3 >= 0 && d4 <= d3)
+                return bp.norm();
+            const double vc = d1 * d4 - d3 * d2;
+            if (vc <= 0 && d1 >= 0 && d3 <= 0)
+                return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+            const Eigen::Vector3d cp = p - c;
+            const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+            if (d6 >= 0 && d5 <= d6)
+                return cp.norm();
+            const double vb = d5 * d2 - d1 * d6;
+            if (vb <= 0 && d2 >= 0 && d6 <= 0)
+                return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+            const double va = d3 * d6 - d5 * d4;
+            if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+                return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+            const double denom = 1.0 / (va + vb + vc);
+            return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+        }
+
+        /** Inside a closed surface: odd number of crossings of a ray (Moller-Trumbore). */
+        bool insideMesh(const Eigen::Vector3d &p, const std::vector<Eigen::Vector3d> &tri)
+        {
+            const Eigen::Vector3d dir = Eigen::Vector3d(0.5773, 0.3124, 0.7542).normalized();
+            int crossings = 0;
+            for (std::size_t i = 0; i + 2 < tri.size(); i += 3)
+            {
+                const Eigen::Vector3d e1 = tri[i + 1] - tri[i], e2 = tri[i + 2] - tri[i];
+                const Eigen::Vector3d h = dir.cross(e2);
+                const double det = e1.dot(h);
+                if (std::abs(det) < 1e-15)
+                    continue;
+                const Eigen::Vector3d s = p - tri[i];
+                const double u = s.dot(h) / det;
+                const Eigen::Vector3d q = s.cross(e1);
+                const double v = dir.dot(q) / det;
+                if (u < 0 || v < 0 || u + v > 1)
+                    continue;
+                if (e2.dot(q) / det > 0)
+                    ++crossings;
+            }
+            return crossings % 2 == 1;
+        }
+
+        /** Signed distance from p to a box: negative inside. */
+        double boxDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &lo, const Eigen::Vector3d &hi)
+        {
+            const Eigen::Vector3d outside = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+            if (outside.norm() > 0)
+                return outside.norm();
+            return -((p - lo).cwiseMin(hi - p)).minCoeff();
+        }
+
+        /** The replay's own reader of ASCII STL ("vertex x y z") and OBJ ("v", "f") files. */
+        std::vector<Eigen::Vector3d> readTriangles(const std::string &path)
+        {
+            std::ifstream in(path);
+            if (!in)
+                throw std::runtime_error("replay: cannot open mesh " + path);
+            std::vector<Eigen::Vector3d> vertices, triangles;
+            std::string line;
+            while (std::getline(in, line))
+            {
+                std::istringstream words(line);
+                std::string key;
+                words >> key;
+                Eigen::Vector3d v;
+                if (key == "vertex" && words >> v.x() >> v.y() >> v.z())
+                    triangles.push_back(v);
+                else if (key == "v" && words >> v.x() >> v.y() >> v.z())
+                    vertices.push_back(v);
+                else if (key == "f")
+                {
+                    std::vector<int> face;
+                    std::string item;
+                    while (words >> item)
+                        face.push_back(std::stoi(item.substr(0, item.find('/'))));
+                    for (std::size_t k = 1; k + 1 < face.size(); ++k)
+                        for (int corner : {face[0], face[k], face[k + 1]})
+                            triangles.push_back(vertices.at(std::size_t(corner - 1)));
+                }
+            }
+            return triangles;
+        }
+
         /** A piece of channel: cut by one insert from a start frame. */
         struct Piece
         {
@@ -197,13 +291,25 @@ namespace replay
                      (p.array() > world_.tissueMax.array() + tol).any()) &&
                     !flagged_[1]++)
                     fail("path leaves the tissue box");
+                const double rho = world_.needleRadius;
                 for (const auto &sphere : world_.spheres)
+                    checkClearance((p - sphere.first).norm() - sphere.second - rho, "a sphere");
+                for (const auto &box : world_.boxes)
+                    checkClearance(boxDistance(p, box.first, box.second) - rho, "a box");
+                for (const auto &mesh : world_.meshes)
                 {
-                    const double clearance = (p - sphere.first).norm() - sphere.second;
-                    report_.minClearance = std::min(report_.minClearance, clearance);
-                    if (clearance <= 0 && !flagged_[2]++)
-                        fail("path touches a sphere obstacle");
+                    double d = 1e300;
+                    for (std::size_t i = 0; i + 2 < mesh.size(); i += 3)
+                        d = std::min(d, pointTriangleDistance(p, mesh[i], mesh[i + 1], mesh[i + 2]));
+                    checkClearance((insideMesh(p, mesh) ? -d : d) - rho, "a mesh");
                 }
+            }
+
+            void checkClearance(double clearance, const char *what)
+            {
+                report_.minClearance = std::min(report_.minClearance, clearance);
+                if (clearance <= 0 && !flagged_[2]++)
+                    fail(std::string("the needle touches ") + what + " obstacle");
             }
 
             void checkTotals()
@@ -237,7 +343,7 @@ namespace replay
         };
     }  // namespace
 
-    World worldFromProblem(const json &problem)
+    World worldFromProblem(const json &problem, const std::string &baseDirectory)
     {
         World world;
         world.radius = problem.at("needle").at("radius").get<double>();
@@ -250,15 +356,26 @@ namespace replay
             world.tissueMin = vec(problem["tissue"].at("min"));
             world.tissueMax = vec(problem["tissue"].at("max"));
         }
+        world.needleRadius = 0.5 * problem.at("needle").value("diameter", 0.0);
         for (const json &o : problem.value("obstacles", json::array()))
+        {
             if (o.at("type") == "sphere")
                 world.spheres.emplace_back(vec(o.at("center")), o.at("radius").get<double>());
+            else if (o.at("type") == "box")
+                world.boxes.emplace_back(vec(o.at("min")), vec(o.at("max")));
+            else if (o.at("type") == "mesh")
+            {
+                const std::string file = o.at("file").get<std::string>();
+                world.meshes.push_back(readTriangles(file.front() == '/' ? file : baseDirectory + "/" + file));
+            }
+        }
         return world;
     }
 
     World worldFromProblemFile(const std::string &path)
     {
-        return worldFromProblem(readJson(path));
+        const std::size_t slash = path.find_last_of('/');
+        return worldFromProblem(readJson(path), slash == std::string::npos ? "." : path.substr(0, slash));
     }
 
     std::string Report::summary() const

@@ -24,9 +24,14 @@ namespace replay
         bool hasTissue{false};
         Eigen::Vector3d tissueMin{Eigen::Vector3d::Zero()}, tissueMax{Eigen::Vector3d::Zero()};
         std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre, radius
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;  // min, max
+        std::vector<std::vector<Eigen::Vector3d>> meshes;  // triangles, three points each
+        double needleRadius{0.0};  // half the needle's diameter: obstacles must clear it
     };
 
-    World worldFromProblem(const nlohmann::json &problem);
+    /** The world of a problem document; mesh files (ASCII STL or OBJ, read by the replay's own
+        parser) are looked up relative to \e baseDirectory. */
+    World worldFromProblem(const nlohmann::json &problem, const std::string &baseDirectory = ".");
     World worldFromProblemFile(const std::string &path);
 
     /** The outcome of a replay. ok is true only if every check held. */
@@ -35,7 +40,7 @@ namespace replay
         bool ok{false};
         std::vector<std::string> failures;
         double maxTargetError{0.0};   // largest tip-to-target distance at a reaches_target insert
-        double minClearance{1e300};   // least sampled distance from the path to a sphere surface
+        double minClearance{1e300};   // least sampled distance from the needle to an obstacle
         double tissueDamage{0.0};     // recomputed sum of insert lengths
         double retractionLength{0.0}; // recomputed retraction before the last target
         int turns{0};                 // recomputed spin count
@@ -46,7 +51,7 @@ namespace replay
     /** Replays \e plan (a FORMATS.md plan document) in \e world: tip on each named target to
         1e-9 R, order, totals, spins in (-180, 180], retractions only back along the channel with
         the bevel as cut, and the whole path (sampled densely) above the skin, inside the tissue
-        box and clear of every sphere. */
+        box and with the needle clear of every obstacle. */
     Report replayPlan(const nlohmann::json &plan, const World &world);
     Report replayPlanFile(const std::string &planPath, const World &world);
 }  // namespace replay

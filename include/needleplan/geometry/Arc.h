@@ -2,6 +2,7 @@
 #define NEEDLEPLAN_GEOMETRY_ARC_H
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // normal() uses cross()
 #include <utility>
 
 namespace needleplan

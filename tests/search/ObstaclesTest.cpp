@@ -1,0 +1,110 @@
+// Planning around obstacles: a mesh that blocks the Example 1 optimum, the vessel example with a
+// needle diameter, and every plan replayed clear of every obstacle.
+#include "needleplan/plan/ProblemReader.h"
+#include "needleplan/solver/ProblemSolver.h"
+#include "support/PlanChecks.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace needleplan;
+using testing_support::examplePath;
+using testing_support::replayLibraryPlan;
+
+namespace
+{
+    const std::string kOctahedron = std::string(NEEDLEPLAN_SOURCE_DIR) + "/tests/data/octahedron.obj";
+
+    nlohmann::json example1WithObstacles(const nlohmann::json &obstacles)
+    {
+        std::ifstream in(examplePath("paper_example1.json"));
+        nlohmann::json problem = nlohmann::json::parse(in);
+        problem.erase("reference");
+        problem["obstacles"] = obstacles;
+        return problem;
+    }
+
+    const Solution &example1()
+    {
+        static const Solution solution = solveProblem(readProblemFile(examplePath("paper_example1.json")), 2);
+        return solution;
+    }
+
+}  // namespace
+
+TEST(Obstacles, AMeshOnTheOptimumMovesThePlanAndTheNewPlanStaysClear)
+{
+    const nlohmann::json document = example1WithObstacles({{{"type", "mesh"}, {"file", kOctahedron}}});
+    const Problem problem = parseProblem(document.dump());
+    ASSERT_EQ(problem.meshes.size(), 1u);
+    // The octahedron sits on the unobstructed optimum's first arc: that arc is now refused.
+    const InsertionChain &optimum = *example1().search.best;
+    EXPECT_FALSE(makeArcValidator(problem)->isArcValid(optimum.arcs[0]));
+
+    const Solution solution = solveProblem(problem, 2);
+    ASSERT_TRUE(solution.plan.feasible);
+    EXPECT_GT(solution.plan.tissueDamage, example1().plan.tissueDamage);
+    const replay::Report report = replayLibraryPlan(solution.plan, replay::worldFromProblem(document));
+    EXPECT_TRUE(report.ok) << report.summary();
+    EXPECT_GT(report.minClearance, 0.0);
+    // The map changes around the optimum only: no port got cheaper, some got dearer.
+    std::size_t dearer = 0;
+    for (std::size_t p = 0; p < solution.search.maps.minimum.size(); ++p)
+    {
+        EXPECT_GE(solution.search.maps.minimum[p], example1().search.maps.minimum[p]);
+        dearer += solution.search.maps.minimum[p] > example1().search.maps.minimum[p];
+    }
+    EXPECT_GT(dearer, 0u);
+}
+
+TEST(Obstacles, ABoxOnTheOptimumMovesThePlanAndTheNewPlanStaysClear)
+{
+    const nlohmann::json box = example1WithObstacles(
+        {{{"type", "box"}, {"min", {0.3, 0.44, 0.64}}, {"max", {0.42, 0.56, 0.76}}}});
+    const Solution withBox = solveProblem(parseProblem(box.dump()), 2);
+    ASSERT_TRUE(withBox.plan.feasible);
+    EXPECT_GT(withBox.plan.tissueDamage, example1().plan.tissueDamage);
+    const replay::Report report = replayLibraryPlan(withBox.plan, replay::worldFromProblem(box));
+    EXPECT_TRUE(report.ok) << report.summary();
+}
+
+TEST(Obstacles, TheVesselExampleClearsTheVesselWithTheNeedlesDiameter)
+{
+    const std::string file = examplePath("vessel_blocks_example1.json");
+    const Problem problem = readProblemFile(file);
+    EXPECT_EQ(problem.needleDiameter, 0.02);
+    const Solution solution = solveProblem(problem, 2);
+    ASSERT_TRUE(solution.plan.feasible);
+    EXPECT_GT(solution.plan.tissueDamage, example1().plan.tissueDamage);
+    EXPECT_NE(solution.plan.port, example1().plan.port);
+    const replay::World world = replay::worldFromProblemFile(file);
+    EXPECT_EQ(world.meshes.size(), 1u);
+    EXPECT_EQ(world.needleRadius, 0.01);
+    const replay::Report report = replayLibraryPlan(solution.plan, world);
+    EXPECT_TRUE(report.ok) << report.summary();
+    EXPECT_GT(report.minClearance, 0.0);
+    // The unobstructed optimum would pierce the vessel.
+    const replay::Report old = replayLibraryPlan(example1().plan, world);
+    EXPECT_FALSE(old.ok);
+}
+
+TEST(Obstacles, TheNeedlesDiameterKeepsItFartherFromASphere)
+{
+    // A sphere just beside the optimum: the centre line clears it, a thick needle does not.
+    const InsertionChain &optimum = *example1().search.best;
+    const Eigen::Vector3d mid = optimum.arcs[0].pointAt(0.5 * optimum.arcs[0].angle);
+    const Eigen::Vector3d side = optimum.arcs[0].normal();
+    const Eigen::Vector3d centre = mid + 0.06 * side;
+    nlohmann::json document = example1WithObstacles(
+        {{{"type", "sphere"}, {"center", {centre.x(), centre.y(), centre.z()}}, {"radius", 0.05}}});
+    const Solution thin = solveProblem(parseProblem(document.dump()), 2);
+    EXPECT_EQ(planToJson(thin.plan), planToJson(example1().plan));
+    document["needle"]["diameter"] = 0.04;
+    const Solution thick = solveProblem(parseProblem(document.dump()), 2);
+    ASSERT_TRUE(thick.plan.feasible);
+    EXPECT_GT(thick.plan.tissueDamage, example1().plan.tissueDamage);
+    const replay::Report report = replayLibraryPlan(thick.plan, replay::worldFromProblem(document));
+    EXPECT_TRUE(report.ok) << report.summary();
+}
