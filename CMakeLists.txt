@@ -60,6 +60,8 @@ add_library(needleplan_ompl
   planners/src/MultiTargetGoal.cpp
   planners/src/SpaceInformationArcValidator.cpp
   planners/src/MultiTargetInsertionPlanner.cpp
+  validity/src/EnvironmentValidityChecker.cpp
+  validity/src/ArcMotionValidator.cpp
 )
 target_include_directories(needleplan_ompl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/statespaces/include>

@@ -42,7 +42,7 @@ function(needleplan_ompl_test name)
 endfunction()
 
 needleplan_ompl_test(test_statespaces statespaces/NeedleStateSpaceTest.cpp statespaces/ControlTest.cpp)
-needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp)
+needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp validity/OmplValidityTest.cpp)
 
 # The consumer project, built against the installed package, and a check of the plan it wrote.
 add_test(NAME ompl_consumer_builds_and_runs

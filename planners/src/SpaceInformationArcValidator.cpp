@@ -1,6 +1,7 @@
 #include "needleplan/planners/SpaceInformationArcValidator.h"
 
 #include "needleplan/statespaces/NeedleStateSpace.h"
+#include "needleplan/validity/ArcMotionValidator.h"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Exception.h>
@@ -46,6 +47,8 @@ namespace needleplan
       , exact_(skinZ, tissueOf(needleSpace(si_)), {}, needleSpace(si_).getRadius())
       , spacing_(si_->getStateSpace()->getLongestValidSegmentLength())
     {
+        if (const auto *motion = dynamic_cast<const ArcMotionValidator *>(si_->getMotionValidator().get()))
+            arcs_ = motion->getArcValidator();
         if (!(spacing_ > 0.0))
             throw ompl::Exception("SpaceInformationArcValidator: the SpaceInformation must be set up");
     }
@@ -54,6 +57,8 @@ namespace needleplan
     {
         if (!exact_.isArcValid(arc))
             return false;
+        if (arcs_)
+            return arcs_->isArcValid(arc);
         ob::ScopedState<> state(si_);
         const unsigned intervals = sampleIntervals(arc.length(), spacing_);
         for (unsigned i = 0; i <= intervals; ++i)
@@ -69,6 +74,8 @@ namespace needleplan
     {
         if (!exact_.isSegmentValid(a, b))
             return false;
+        if (arcs_)
+            return arcs_->isSegmentValid(a, b);
         const Eigen::Vector3d heading = a == b ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d((b - a).normalized());
         ob::ScopedState<> state(si_);
         const unsigned intervals = sampleIntervals((b - a).norm(), spacing_);

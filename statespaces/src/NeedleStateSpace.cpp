@@ -73,8 +73,13 @@ namespace needleplan
 
     double NeedleStateSpace::distance(const ob::State *state1, const ob::State *state2) const
     {
-        const PointSteering steering = steer(state1, state2);
-        return steering.length + steering.miss;
+        const TipFrame from = getTipFrame(state1);
+        const TipFrame to = getTipFrame(state2);
+        const PointSteering steering = steerTowards(from, to.position(), radius_, dutyCycled_);
+        const Eigen::Vector3d arrival = steering.frameAt(from, 1.0).heading();
+        // The heading error as the length of a radius-R arc that would turn it away.
+        const double headingError = std::atan2(arrival.cross(to.heading()).norm(), arrival.dot(to.heading()));
+        return steering.length + steering.miss + radius_ * headingError;
     }
 
     void NeedleStateSpace::interpolate(const ob::State *from, const ob::State *to, double t, ob::State *state) const

@@ -6,6 +6,8 @@
 
 #include <ompl/base/SpaceInformation.h>
 
+#include <memory>
+
 namespace needleplan
 {
     /** \brief The search's arc check through an OMPL SpaceInformation, so the multi-target
@@ -14,8 +16,9 @@ namespace needleplan
         The state space's position bounds (the tissue box) and the skin plane are checked
         exactly; the SpaceInformation's state validity checker, which is opaque, is asked at tip
         states along the arc no farther apart than the space's longest valid segment length,
-        ends included (as OMPL's DiscreteMotionValidator does along straight motions). The
-        checker is called from the search's worker threads, so it must be thread-safe when the
+        ends included (as OMPL's DiscreteMotionValidator does along straight motions). When the
+        SpaceInformation's motion validator is an ArcMotionValidator, its arc check is used
+        instead of that sampling. The checker is called from the search's worker threads, so it must be thread-safe when the
         planner runs with more than one thread. */
     class SpaceInformationArcValidator : public ArcValidator
     {
@@ -30,6 +33,7 @@ namespace needleplan
     private:
         ompl::base::SpaceInformationPtr si_;
         AnalyticArcValidator exact_;
+        std::shared_ptr<const ArcValidator> arcs_;
         double spacing_;
     };
 }  // namespace needleplan

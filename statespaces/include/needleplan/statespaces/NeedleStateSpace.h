@@ -22,10 +22,14 @@ namespace needleplan
         connection arrives with the arc's own heading. When the point cannot be reached, the
         connection is the radius-R arc that passes closest to it.
 
-        distance(a, b) is the connection's arc length plus the distance by which it misses b's
-        position (so exactly the arc length when b is reached). It is asymmetric and not a
-        metric. interpolate(a, b, t) moves along that very arc (after the spin, for t > 0), so
-        every path OMPL builds from this space is executable by the needle. */
+        distance(a, b) is the connection's arc length plus its arrival error: the distance by
+        which it misses b's position, and R times the angle between the heading it arrives with
+        and b's heading. So it is exactly the arc length when the needle can arrive in b (b lies
+        on its path from a; the bevel is free, since a spin in place costs nothing), and states
+        the needle cannot arrive in rank farther. It is asymmetric and not a metric.
+        interpolate(a, b, t) moves along that very arc (after the spin, for t > 0), so every
+        state it makes is one the needle arrives in; with ArcMotionValidator, which refuses
+        motions to any other state, every path OMPL's planners build is executable. */
     class NeedleStateSpace : public ompl::base::SE3StateSpace
     {
     public:
