@@ -29,6 +29,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 GAP_COLOUR = "0.85"
 ARC_SAMPLES_PER_RADIAN = 200
@@ -231,6 +232,54 @@ def draw_sphere(ax, centre, radius):
                     color="tab:gray", alpha=0.3, linewidth=0.3, edgecolor="0.4")
 
 
+def box_triangles(lo, hi):
+    """The 12 triangles of the box lo..hi."""
+    c = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    quads = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
+    return np.array([[c[a], c[b], c[d]] for q in quads for a, b, d in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))])
+
+
+def read_mesh(path):
+    """Triangles of an OBJ or STL file (ASCII or binary STL), as an (n, 3, 3) array."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if path.lower().endswith(".stl") and not data[:5].lower().startswith(b"solid"):
+        count = int(np.frombuffer(data[80:84], dtype="<u4")[0])
+        records = np.frombuffer(data[84:84 + 50 * count], dtype=np.dtype(
+            [("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")]))
+        return records["v"].astype(float)
+    vertices, triangles = [], []
+    for line in data.decode("utf-8", "replace").splitlines():
+        words = line.split()
+        if not words:
+            continue
+        if words[0] == "vertex":
+            triangles.append([float(w) for w in words[1:4]])
+        elif words[0] == "v":
+            vertices.append([float(w) for w in words[1:4]])
+        elif words[0] == "f":
+            face = [int(w.split("/")[0]) - 1 for w in words[1:]]
+            for k in range(1, len(face) - 1):
+                triangles += [vertices[face[0]], vertices[face[k]], vertices[face[k + 1]]]
+    return np.array(triangles, dtype=float).reshape(-1, 3, 3)
+
+
+def obstacle_triangles(problem, problem_dir):
+    """Box and mesh obstacles as triangle arrays."""
+    out = []
+    for o in problem.get("obstacles", []):
+        if o.get("type") == "box":
+            out.append(box_triangles(o["min"], o["max"]))
+        elif o.get("type") == "mesh":
+            out.append(read_mesh(os.path.join(problem_dir, o["file"])))
+    return out
+
+
+def draw_triangles(ax, triangles):
+    ax.add_collection3d(Poly3DCollection(triangles, facecolor="tab:gray", alpha=0.35, edgecolor="0.45",
+                                         linewidth=0.2))
+
+
 def draw_targets(ax, targets):
     ax.scatter(*np.array(targets).T, color="red", s=40, depthshade=False, label="targets")
     for number, target in enumerate(targets, start=1):
@@ -264,9 +313,9 @@ def set_equal_aspect(ax, points):
     ax.set_box_aspect(hi - lo + 2 * pad)
 
 
-def scene_points(problem, arcs):
-    """Every point the view must contain: targets, path, tissue box and sphere extents."""
-    points = [np.array(problem["targets"], dtype=float)] + arcs
+def scene_points(problem, arcs, meshes=()):
+    """Every point the view must contain: targets, path, tissue box and obstacle extents."""
+    points = [np.array(problem["targets"], dtype=float)] + arcs + [m.reshape(-1, 3) for m in meshes]
     if "tissue" in problem:
         points.append(np.array([problem["tissue"]["min"], problem["tissue"]["max"]], dtype=float))
     for obstacle in spheres(problem):
@@ -279,13 +328,16 @@ def spheres(problem):
     return [o for o in problem.get("obstacles", []) if o.get("type") == "sphere"]
 
 
-def plot_path_3d(path, problem, plan):
+def plot_path_3d(path, problem, plan, problem_dir="."):
     fig = plt.figure(figsize=(7.0, 8.0))
     ax = fig.add_subplot(projection="3d")
     if "tissue" in problem:
         draw_box(ax, problem["tissue"]["min"], problem["tissue"]["max"])
     for obstacle in spheres(problem):
         draw_sphere(ax, obstacle["center"], obstacle["radius"])
+    meshes = obstacle_triangles(problem, problem_dir)
+    for triangles in meshes:
+        draw_triangles(ax, triangles)
     draw_targets(ax, problem["targets"])
     if plan.get("feasible"):
         arcs = draw_plan(ax, plan)
@@ -294,7 +346,7 @@ def plot_path_3d(path, problem, plan):
     else:
         arcs = []
         ax.set_title(f"No feasible plan: {plan.get('reason', 'no reason given')}", wrap=True)
-    set_equal_aspect(ax, scene_points(problem, arcs))
+    set_equal_aspect(ax, scene_points(problem, arcs, meshes))
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
@@ -314,7 +366,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     plot_min_damage(os.path.join(args.out, "min_damage_map.png"), xs, ys, grids, plan)
     plot_order_maps(os.path.join(args.out, "order_maps.png"), xs, ys, grids)
-    plot_path_3d(os.path.join(args.out, "needle_path_3d.png"), problem, plan)
+    plot_path_3d(os.path.join(args.out, "needle_path_3d.png"), problem, plan,
+                 os.path.dirname(os.path.abspath(args.problem)))
 
 
 if __name__ == "__main__":
