@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libboost-program-options-dev libboost-math-dev
   nlohmann-json3-dev libgtest-dev
-  libompl-dev ompl-demos libfcl-dev libccd-dev
+  libompl-dev ompl-demos libfcl-dev libccd-dev libassimp-dev
   python3 python3-matplotlib python3-numpy
 )
 sudo=""
