@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the closed triangle meshes the examples and tests use (outward-facing OBJ files).
 
-    scripts/make_meshes.py        # rewrites examples/meshes/*.obj and tests/data/octahedron.obj
+    scripts/make_meshes.py        # rewrites examples/meshes/*.obj and tests/data/{octahedron,cube_around_target2}.obj
 """
 import math
 import os
@@ -40,6 +40,14 @@ def octahedron(cx, cy, cz, r):
     return vertices, faces
 
 
+def cube(cx, cy, cz, h):
+    """The cube of half-size h about (cx, cy, cz)."""
+    vertices = [(cx + sx * h, cy + sy * h, cz + sz * h) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    faces = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    return vertices, faces
+
+
 if __name__ == "__main__":
     v, f = cylinder_x(0.05, 0.95, 0.5, 0.7, 0.04, 32)
     write_obj(os.path.join(ROOT, "examples/meshes/vessel.obj"), v, f,
@@ -47,3 +55,6 @@ if __name__ == "__main__":
     v, f = octahedron(0.3642, 0.5005, 0.7004, 0.06)
     write_obj(os.path.join(ROOT, "tests/data/octahedron.obj"), v, f,
               "octahedron of radius 0.06 on the Example 1 optimum's first arc (scripts/make_meshes.py)")
+    v, f = cube(0.4, 0.3, 1.4, 0.05)
+    write_obj(os.path.join(ROOT, "tests/data/cube_around_target2.obj"), v, f,
+              "cube of half-size 0.05 about Example 1's target 2 (scripts/make_meshes.py)")

@@ -501,6 +501,18 @@ namespace
             {"MissingMeshFileAfterASphere",
              with("obstacles", std::string("[") + kSphere + R"(, {"type": "mesh", "file": "liver.stl"}])"),
              "field 'obstacles[1].file'"},
+            {"MeshFileUnreadable",
+             with("obstacles", std::string(R"([{"type": "mesh", "file": ")") + NEEDLEPLAN_SOURCE_DIR +
+                                   R"(/tests/data/not_a_mesh.stl"}])"),
+             "field 'obstacles[0].file': mesh file '"},
+            {"MeshFileOpenSurface",
+             with("obstacles", std::string(R"([{"type": "mesh", "file": ")") + NEEDLEPLAN_SOURCE_DIR +
+                                   R"(/tests/data/open_cube.obj"}])"),
+             "open_cube.obj': is not a closed surface"},
+            {"MeshHoldingATarget",
+             with("obstacles", std::string(R"([{"type": "mesh", "file": ")") + NEEDLEPLAN_SOURCE_DIR +
+                                   R"(/tests/data/cube_around_target2.obj"}])"),
+             "field 'targets[1] (0.4, 0.3, 1.4)': lies inside obstacles[0]"},
             {"MeshFileNotAString", with("obstacles", R"([{"type": "mesh", "file": 3}])"), "field 'obstacles[0].file'"},
             {"MeshFileEmpty", with("obstacles", R"([{"type": "mesh", "file": ""}])"), "field 'obstacles[0].file'"},
             {"MeshWithoutFile", with("obstacles", R"([{"type": "mesh"}])"), "field 'obstacles[0].file'"},
