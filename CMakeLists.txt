@@ -10,6 +10,17 @@ endif()
 
 option(NEEDLEPLAN_BUILD_TESTS "Build the test suite" ON)
 option(NEEDLEPLAN_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(NEEDLEPLAN_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(NEEDLEPLAN_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+if(NEEDLEPLAN_SANITIZE)
+  # Any report is fatal: UBSan must not recover, so a test that triggers it fails.
+  add_compile_options(-fsanitize=${NEEDLEPLAN_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${NEEDLEPLAN_SANITIZE})
+endif()
+if(NEEDLEPLAN_BUILD_FUZZERS)
+  # Coverage instrumentation for libFuzzer in everything the fuzz targets link.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
@@ -97,6 +108,9 @@ set_target_properties(needleplan_cli PROPERTIES OUTPUT_NAME needleplan)
 
 if(NEEDLEPLAN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(NEEDLEPLAN_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(NEEDLEPLAN_BUILD_TESTS)
   enable_testing()

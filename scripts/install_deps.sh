@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-program-options-dev libboost-math-dev
   nlohmann-json3-dev libgtest-dev
   libompl-dev ompl-demos libfcl-dev libccd-dev libassimp-dev
+  clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
 )
 sudo=""

@@ -29,6 +29,7 @@ needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp s
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
 needleplan_test(test_cli cli/CliTest.cpp)
 needleplan_test(test_validity validity/FclArcValidatorTest.cpp)
+needleplan_test(test_property property/RandomProblemsTest.cpp)
 
 # The pictures: the CLI's files rendered by the plotting script with Debian's matplotlib.
 add_test(NAME plots_example1
@@ -43,6 +44,7 @@ endfunction()
 
 needleplan_ompl_test(test_statespaces statespaces/NeedleStateSpaceTest.cpp statespaces/ControlTest.cpp)
 needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp validity/OmplValidityTest.cpp)
+needleplan_ompl_test(test_reliability reliability/LibraryApiBadInputTest.cpp)
 
 # The consumer project, built against the installed package, and a check of the plan it wrote.
 add_test(NAME ompl_consumer_builds_and_runs

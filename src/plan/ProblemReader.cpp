@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <set>
 #include <sstream>
 
 namespace needleplan
@@ -86,12 +87,15 @@ namespace needleplan
             bool start_object(std::size_t n)
             {
                 element();
-                frames_.push_back({false, "", 0});
+                frames_.push_back({false, "", 0, {}});
                 return Base::start_object(n);
             }
             bool key(json::string_t &k)
             {
                 frames_.back().key = k;
+                // A repeated key would silently replace the first value: a typo must not pass.
+                if (!frames_.back().keys.insert(k).second)
+                    throw ProblemError("field '" + printable(pendingPath()) + "': appears twice in the same object");
                 return Base::key(k);
             }
             bool end_object()
@@ -102,7 +106,7 @@ namespace needleplan
             bool start_array(std::size_t n)
             {
                 element();
-                frames_.push_back({true, "", 0});
+                frames_.push_back({true, "", 0, {}});
                 return Base::start_array(n);
             }
             bool end_array()
@@ -130,6 +134,7 @@ namespace needleplan
                 bool array;
                 std::string key;
                 std::size_t count;
+                std::set<std::string> keys;  // of an object, seen so far
             };
 
             /** Counts a value as the next element of the array it is in. */
@@ -507,8 +512,10 @@ namespace needleplan
             if (search.has("collision_tolerance"))
             {
                 p.collisionTolerance = search.at("collision_tolerance").positive();
-                if (p.collisionTolerance > 0.1 * p.radius)
-                    search.at("collision_tolerance").fail("must be at most R / 10 = " + formatNumber(0.1 * p.radius));
+                if (p.collisionTolerance > 0.1 * p.radius || p.collisionTolerance < 1e-6 * p.radius)
+                    search.at("collision_tolerance")
+                        .fail("must be between 1e-6 R and R / 10 (" + formatNumber(1e-6 * p.radius) + " to " +
+                              formatNumber(0.1 * p.radius) + ")");
             }
 
             if (root.has("tissue"))

@@ -8,6 +8,8 @@
 #include "needleplan/search/PortSweep.h"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <limits>
 #include <numeric>
 
@@ -70,8 +72,15 @@ namespace needleplan
       , targets_(std::move(targets))
       , validator_(validator)
       , settings_(std::move(settings))
-      , orders_(allOrders(targets_.size()))
+      , orders_()
     {
+        if (!(radius_ > 0.0) || !std::isfinite(radius_))
+            throw std::invalid_argument("MultiTargetSearch: the radius must be a finite number > 0");
+        if (targets_.empty() || targets_.size() > 10)
+            throw std::invalid_argument("MultiTargetSearch: 1 to 10 targets are needed");
+        if (settings_.rotationSamples < 1)
+            throw std::invalid_argument("MultiTargetSearch: at least one rotation sample is needed");
+        orders_ = allOrders(targets_.size());
     }
 
     void MultiTargetSearch::grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const

@@ -4,15 +4,46 @@
 #include "needleplan/validity/AnalyticArcValidator.h"
 #include "needleplan/validity/FclArcValidator.h"
 
+#include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace needleplan
 {
     namespace
     {
+        /** The first obstacle holding \e port (with the needle's radius), as "obstacles[k]"-like text. */
+        std::string obstacleAt(const Problem &problem, const Eigen::Vector3d &port)
+        {
+            const double rho = 0.5 * problem.needleDiameter;
+            for (const Sphere &s : problem.spheres)
+                if ((port - s.center).norm() <= s.radius + rho)
+                    return "a sphere obstacle";
+            for (const AlignedBox &b : problem.boxes)
+                if (b.contains(port, rho))
+                    return "a box obstacle";
+            for (const MeshObstacle &m : problem.meshes)
+                if (m.mesh.contains(port))
+                    return "the mesh obstacle " + m.file;
+            if (problem.tissue && !problem.tissue->contains(port, 1e-12 * problem.radius))
+                return "the outside of the tissue box";
+            return "";
+        }
+
         /** One sentence saying why no plan exists, as specific as the data allow. */
         std::string infeasibilityReason(const Problem &problem)
         {
+            std::string blocker;
+            bool everyPortBlocked = true;
+            for (std::size_t p = 0; p < problem.ports.size() && everyPortBlocked; ++p)
+            {
+                const std::string at = obstacleAt(problem, problem.ports.port(p));
+                everyPortBlocked = !at.empty();
+                blocker = blocker.empty() ? at : blocker;
+            }
+            if (everyPortBlocked)
+                return "every candidate port lies in an obstacle or outside the tissue (the first is in " + blocker +
+                       "), so the needle cannot enter.";
             // Later targets are reached from turning points, so only the first arc must span
             // port to target directly.
             for (const Eigen::Vector3d &target : problem.targets)
@@ -27,6 +58,40 @@ namespace needleplan
             return out.str();
         }
     }  // namespace
+
+    void checkProblem(const Problem &problem)
+    {
+        auto fail = [](const std::string &field, const std::string &why) {
+            throw std::invalid_argument("problem field '" + field + "': " + why);
+        };
+        if (!(problem.radius > 0.0) || !std::isfinite(problem.radius))
+            fail("needle.radius", "must be a finite number > 0");
+        if (problem.targets.empty() || problem.targets.size() > 7)
+            fail("targets", "must hold 1 to 7 targets");
+        for (std::size_t i = 0; i < problem.targets.size(); ++i)
+            if (!problem.targets[i].allFinite())
+                fail("targets[" + std::to_string(i) + "]", "must be finite");
+        const PortGrid &g = problem.ports;
+        if (g.nx < 1 || g.ny < 1 || !std::isfinite(g.xMin) || !std::isfinite(g.xMax) || !std::isfinite(g.yMin) ||
+            !std::isfinite(g.yMax) || !std::isfinite(g.z) || g.xMin > g.xMax || g.yMin > g.yMax)
+            fail("ports", "must be a finite rectangle with at least one port along x and y");
+        if (problem.rotationSamples < 1)
+            fail("search.rotation_samples", "must be >= 1");
+        if (!(problem.needleDiameter >= 0.0) || !(problem.needleDiameter < problem.radius))
+            fail("needle.diameter", "must be >= 0 and below the radius");
+        if (!(problem.collisionTolerance >= 0.0) || !std::isfinite(problem.collisionTolerance))
+            fail("search.collision_tolerance", "must be a finite number >= 0");
+        for (std::size_t i = 0; i < problem.spheres.size(); ++i)
+            if (!problem.spheres[i].center.allFinite() || !(problem.spheres[i].radius > 0.0) ||
+                !std::isfinite(problem.spheres[i].radius))
+                fail("spheres[" + std::to_string(i) + "]", "needs a finite centre and a finite radius > 0");
+        for (std::size_t i = 0; i < problem.boxes.size(); ++i)
+            if (!problem.boxes[i].min.allFinite() || !problem.boxes[i].max.allFinite() ||
+                !(problem.boxes[i].min.array() <= problem.boxes[i].max.array()).all())
+                fail("boxes[" + std::to_string(i) + "]", "needs finite corners, min <= max");
+        if (problem.tissue && (!problem.tissue->min.allFinite() || !problem.tissue->max.allFinite()))
+            fail("tissue", "must have finite corners");
+    }
 
     double collisionTolerance(const Problem &problem)
     {
@@ -61,6 +126,7 @@ namespace needleplan
 
     Solution solveProblem(const Problem &problem, unsigned threads, std::function<void(std::size_t, std::size_t)> progress)
     {
+        checkProblem(problem);
         const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
         SearchSettings settings = settingsFor(problem, threads);
         settings.progress = std::move(progress);

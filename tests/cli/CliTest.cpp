@@ -518,6 +518,12 @@ namespace
             {"MeshWithoutFile", with("obstacles", R"([{"type": "mesh"}])"), "field 'obstacles[0].file'"},
             {"NegativeNeedleDiameter", with("needle", R"({"radius": 1.5, "diameter": -0.1})"), "field 'needle.diameter'"},
             {"NeedleDiameterNotANumber", with("needle", R"({"radius": 1.5, "diameter": "thin"})"), "field 'needle.diameter'"},
+            {"DuplicateTopLevelKey", valid().set("needle", R"({"radius": 1.5}, "needle": {"radius": 2.0})"),
+             "field 'needle': appears twice"},
+            {"DuplicateNestedKey", with("needle", R"({"radius": 1.5, "radius": 2.0})"),
+             "field 'needle.radius': appears twice"},
+            {"TinyCollisionTolerance", with("search", R"({"rotation_samples": 11, "collision_tolerance": 1e-9})"),
+             "field 'search.collision_tolerance'"},
             {"ZeroCollisionTolerance", with("search", R"({"rotation_samples": 11, "collision_tolerance": 0})"),
              "field 'search.collision_tolerance'"},
             {"HugeCollisionTolerance", with("search", R"({"rotation_samples": 11, "collision_tolerance": 1})"),
@@ -652,6 +658,70 @@ namespace
             for (std::size_t c = 4; c < row.size(); ++c)
                 EXPECT_TRUE(row[c].empty()) << "no damage can be reached, yet a cell holds '" << row[c] << "'";
     }
+
+    /** A valid problem with no plan, and what the reason must say. */
+    struct InfeasibleCase
+    {
+        std::string name;
+        std::string problem;
+        std::string reasonMentions;
+
+        friend void PrintTo(const InfeasibleCase &c, std::ostream *os)
+        {
+            *os << c.name;
+        }
+    };
+
+    class Infeasible : public ::testing::TestWithParam<InfeasibleCase>
+    {
+    };
+
+    TEST_P(Infeasible, ExitTwoWithAOneSentenceReason)
+    {
+        const InfeasibleCase &c = GetParam();
+        const fs::path problem = writeProblem(c.problem);
+        const fs::path plan = freshPath("plan.json");
+        const CliRun run = runCli({"plan", problem.string(), "-o", plan.string(), "--quiet"});
+        EXPECT_EQ(run.exitCode, 2) << describe(run);
+        const auto planText = readFile(plan);
+        ASSERT_TRUE(planText) << describe(run);
+        const auto doc = parseJson(*planText);
+        ASSERT_TRUE(doc && doc->is_object()) << *planText;
+        EXPECT_EQ(doc->value("feasible", true), false);
+        const std::string reason = doc->value("reason", std::string());
+        EXPECT_NE(reason.find(c.reasonMentions), std::string::npos) << reason;
+        EXPECT_EQ(reason.find('\n'), std::string::npos) << reason;
+        EXPECT_FALSE(hasNonFinite(*planText)) << *planText;
+        EXPECT_FALSE(hasNonFinite(run.out)) << run.out;
+    }
+
+    INSTANTIATE_TEST_SUITE_P(
+        Cli, Infeasible,
+        ::testing::Values(
+            InfeasibleCase{"ABoxOverThePortRegion",
+                           with("obstacles", R"([{"type": "box", "min": [-1, -1, -0.1], "max": [2, 2, 0.05]}])"),
+                           "every candidate port lies in an obstacle"},
+            InfeasibleCase{"ASphereOverThePortRegion",
+                           valid()
+                               .set("ports", R"({"x": [0.4, 0.6], "y": [0.4, 0.6], "z": 0, "grid": [3, 3]})")
+                               .set("obstacles", R"([{"type": "sphere", "center": [0.5, 0.5, 0], "radius": 0.2}])"),
+                           "a sphere obstacle"},
+            InfeasibleCase{"PortsOutsideTheTissue",
+                           valid()
+                               .set("ports", R"({"x": [2, 3], "y": [2, 3], "z": 0, "grid": [2, 2]})")
+                               .set("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 2]})"),
+                           "outside the tissue"},
+            InfeasibleCase{"AWallAcrossTheTissue",
+                           valid()
+                               .set("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 2]})")
+                               .set("obstacles", R"([{"type": "box", "min": [-1, -1, 0.5], "max": [2, 2, 0.6]}])"),
+                           "touches an obstacle"},
+            InfeasibleCase{"TargetsBeyondTwoRadii",
+                           valid()
+                               .set("needle", R"({"radius": 0.1})")
+                               .set("targets", R"([[0.5, 0.5, 5.0]])"),
+                           "farther than 2R"}),
+        [](const ::testing::TestParamInfo<InfeasibleCase> &info) { return info.param.name; });
 
     // ---------------------------------------------------------------------------------------
     // A valid problem with a plan
@@ -802,6 +872,43 @@ namespace
                             .set("targets", R"([[0.0, 0.0, 1e-300]])")
                             .set("ports", R"({"x": [0, 0], "y": [0, 0], "z": 0, "grid": [1, 1]})"),
                         "needle.radius"},
+            ExtremeCase{"CollinearTargets", with("targets", R"([[0.5, 0.5, 0.8], [0.5, 0.5, 1.2], [0.5, 0.5, 1.6]])"),
+                        "targets"},
+            ExtremeCase{"TargetsOnALineThroughAPort",
+                        with("targets", R"([[0.25, 0.25, 0.5], [0.5, 0.5, 1.0], [0.75, 0.75, 1.5]])"), "targets"},
+            ExtremeCase{"TargetOnTheTissueBoundary",
+                        valid()
+                            .set("targets", R"([[0.3, 0.65, 2.0]])")
+                            .set("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 2]})"),
+                        "targets"},
+            ExtremeCase{"TargetJustBelowTheSkin", with("targets", R"([[0.5, 0.5, 1e-9]])"), "targets"},
+            ExtremeCase{"OnePort", with("ports", R"({"x": [0.5, 0.5], "y": [0.4, 0.4], "z": 0, "grid": [1, 1]})"),
+                        "ports"},
+            ExtremeCase{"NeedleAlmostAsThickAsItsRadius",
+                        valid()
+                            .set("needle", R"({"radius": 1.5, "diameter": 1.49})")
+                            .set("obstacles", R"([{"type": "sphere", "center": [0.9, 0.9, 0.5], "radius": 0.05}])"),
+                        "needle.diameter"},
+            ExtremeCase{"ManySmallSpheres",
+                        with("obstacles",
+                             [] {
+                                 std::string list = "[";
+                                 for (int i = 0; i < 200; ++i)
+                                     list += std::string(i ? ", " : "") + R"({"type": "sphere", "center": [)" +
+                                             std::to_string(0.05 * (i % 20)) + ", " + std::to_string(0.1 * (i / 20)) +
+                                             R"(, 0.3], "radius": 0.01})";
+                                 return list + "]";
+                             }()),
+                        "obstacles"},
+            ExtremeCase{"SmallestCollisionTolerance",
+                        valid()
+                            .set("search", R"({"rotation_samples": 12, "collision_tolerance": 1.5e-6})")
+                            .set("obstacles", R"([{"type": "box", "min": [0.3, 0.3, 0.6], "max": [0.5, 0.5, 0.8]}])"),
+                        "search.collision_tolerance"},
+            ExtremeCase{"TheVesselMesh",
+                        with("obstacles", std::string(R"([{"type": "mesh", "file": ")") + NEEDLEPLAN_SOURCE_DIR +
+                                              R"(/examples/meshes/vessel.obj"}])"),
+                        "obstacles"},
             ExtremeCase{"PortRangeWiderThanADouble",
                         with("ports", R"({"x": [-1e308, 1e308], "y": [0, 1], "z": 0, "grid": [5, 5]})"),
                         "ports.x"}),

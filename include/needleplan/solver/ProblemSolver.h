@@ -30,6 +30,11 @@ namespace needleplan
         problem's collision tolerance); obstacles must clear the needle's diameter. */
     std::shared_ptr<const ArcValidator> makeArcValidator(const Problem &problem);
 
+    /** \brief Throws std::invalid_argument, naming the field, if \e problem (built in code,
+        not by the reader) is unusable: non-finite or non-positive sizes, no targets, an empty
+        port grid, and the like. solveProblem() calls it first. */
+    void checkProblem(const Problem &problem);
+
     /** \brief The collision tolerance \e problem asks for (its default is 1e-3 R). */
     double collisionTolerance(const Problem &problem);
 
