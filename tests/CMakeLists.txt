@@ -47,9 +47,13 @@ needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp 
 needleplan_ompl_test(test_reliability reliability/LibraryApiBadInputTest.cpp)
 
 # The consumer project, built against the installed package, and a check of the plan it wrote.
+set(NEEDLEPLAN_CONSUMER_FLAGS "")
+if(NEEDLEPLAN_SANITIZE)
+  set(NEEDLEPLAN_CONSUMER_FLAGS "-fsanitize=${NEEDLEPLAN_SANITIZE}")  # the installed libraries need it
+endif()
 add_test(NAME ompl_consumer_builds_and_runs
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-    ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+    ${CMAKE_CURRENT_BINARY_DIR}/consumer "${NEEDLEPLAN_CONSUMER_FLAGS}")
 set_tests_properties(ompl_consumer_builds_and_runs PROPERTIES FIXTURES_SETUP consumer_plan TIMEOUT 600)
 add_executable(test_consumer consumer/ConsumerPlanTest.cpp)
 target_link_libraries(test_consumer PRIVATE needleplan_fcl needleplan_replay GTest::gtest_main nlohmann_json::nlohmann_json)

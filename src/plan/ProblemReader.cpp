@@ -121,7 +121,7 @@ namespace needleplan
                 const auto bracket = what.find("] ");
                 if (bracket != std::string::npos)
                     what = what.substr(bracket + 2);  // drop "[json.exception.parse_error.101] "
-                const std::string where = pendingPath();
+                const std::string where = printable(pendingPath());  // a key may hold a newline
                 if (ex.id == 406)  // out_of_range.406: a number beyond the double range
                     throw ProblemError("field '" + where + "': must be a finite number (" + what + ")");
                 throw ProblemError("malformed JSON" + (where.empty() ? std::string() : " at '" + where + "'") +

@@ -383,6 +383,8 @@ namespace
             {"TruncatedJson", p.substr(0, p.find("[0.4")), "malformed JSON"},
             {"TrailingComma", with("search", R"({"rotation_samples": 36,})"), "malformed JSON"},
             {"EmptyFile", "", "malformed JSON"},
+            // Found by the fuzzer: a key holding a newline, in a syntax error's path.
+            {"NewlineKeyInASyntaxError", R"({"\ne[[.2e[[{"4{")", "malformed JSON at '\\ne[[.2e[[{'"},
             {"NotJsonAtAll", "needle radius 1.5\n", "malformed JSON"},
             {"TopLevelNotAnObject", "[1.5, [[0.3, 0.65, 1.5]]]\n", "malformed JSON"},
 

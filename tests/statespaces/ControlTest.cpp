@@ -5,6 +5,7 @@
 #include "needleplan/statespaces/NeedleControlSpace.h"
 #include "needleplan/statespaces/NeedleStatePropagator.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
+#include "support/LeakCheckPause.h"
 #include "support/OmplSetup.h"
 #include "support/RandomGeometry.h"
 
@@ -22,6 +23,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <optional>
 
 using namespace needleplan;
 using testing_support::RandomGeometry;
@@ -39,7 +41,9 @@ namespace
         si->setStatePropagator(std::make_shared<NeedleStatePropagator>(si));
         si->setPropagationStepSize(0.05);
         si->setMinMaxControlDuration(1, 20);
-        si->setStateValidityChecker([si](const ob::State *s) { return si->satisfiesBounds(s); });
+        // A raw pointer: capturing the shared pointer would make si own itself (a leak).
+        oc::SpaceInformation *raw = si.get();
+        si->setStateValidityChecker([raw](const ob::State *s) { return raw->satisfiesBounds(s); });
         si->setup();
         return si;
     }
@@ -141,6 +145,7 @@ namespace
         const char *name;
         PlannerFactory make;
         double seconds{20.0};
+        bool leaksInOmpl{false};  // OMPL 1.5.2's control::SST does not free the motions it prunes
     };
 
     class StockControlPlanner : public ::testing::TestWithParam<NamedPlanner>
@@ -168,6 +173,9 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
     planner->setup();
     // SST keeps improving until its time is up (it reports its solution only then), so it gets
     // a short limit; the others stop at their first solution.
+    std::optional<testing_support::LeakCheckPause> pause;
+    if (GetParam().leaksInOmpl)
+        pause.emplace();
     const ob::PlannerStatus status = planner->solve(GetParam().seconds);
     ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << GetParam().name << ": " << status.asString();
 
@@ -187,7 +195,7 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
 INSTANTIATE_TEST_SUITE_P(
     OmplControlPlanners, StockControlPlanner,
     ::testing::Values(NamedPlanner{"RRT", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::RRT>(si); }},
-                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 2.0},
+                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 2.0, true},
                       NamedPlanner{"KPIECE1",
                                    [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::KPIECE1>(si); }},
                       NamedPlanner{"EST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::EST>(si); }},

@@ -2,6 +2,7 @@
 // real arc, checked against the geometry core's exact motions.
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
+#include "support/LeakCheckPause.h"
 #include "support/OmplSetup.h"
 #include "support/RandomGeometry.h"
 
@@ -51,6 +52,8 @@ TEST_P(NeedleSpaceTest, EachDisabledSanityCheckReallyCannotHold)
     space_->setup();
     const unsigned disabled = ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC | ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY |
                               ob::StateSpace::STATESPACE_DISTANCE_BOUND | ob::StateSpace::STATESPACE_INTERPOLATION;
+    // OMPL's sanityChecks() leaks the states it allocated when it throws: not ours to report.
+    const testing_support::LeakCheckPause pause;
     for (unsigned check : {ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC, ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY,
                            ob::StateSpace::STATESPACE_DISTANCE_BOUND, ob::StateSpace::STATESPACE_INTERPOLATION})
         EXPECT_THROW(space_->StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
