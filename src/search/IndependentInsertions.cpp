@@ -27,7 +27,7 @@ namespace needleplan
         {
             for (unsigned k = 0; k < rotationSamples; ++k)
             {
-                const Arc arc = family.arcAt(2.0 * kPi * double(k) / double(rotationSamples));
+                const Arc arc = family.arcAt(rotationSample(k, rotationSamples));
                 if (arc.e2.z() > 0.0 && (validator == nullptr || validator->isArcValid(arc)))
                     return true;
             }

@@ -154,7 +154,7 @@ namespace needleplan
         const unsigned n = settings_.rotationSamples;
         for (unsigned k = 0; k < n; ++k)
         {
-            const double alpha = 2.0 * kPi * double(k) / double(n);
+            const double alpha = rotationSample(k, n);
             const Arc arc = family.arcAt(alpha);
             if (entersTissue(arc))
                 grow(tree, tree.add({arc, -1, 0.0, 0.0, arc.length(), alpha}), order, 0);

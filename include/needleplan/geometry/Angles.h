@@ -19,6 +19,14 @@ namespace needleplan
         projections, so it is exact in every orientation (no acos). */
     double signedAngle(const Eigen::Vector3d &from, const Eigen::Vector3d &to, const Eigen::Vector3d &axis);
 
+    /** \brief The k-th of n rotation samples, 2 pi k / n. Computed as 2 pi (k / n): the quotient
+        is correctly rounded, so k / n and (m k) / (m n) give the same double and a finer set of
+        samples reproduces every coarser one bit for bit. */
+    inline double rotationSample(unsigned k, unsigned n)
+    {
+        return 2.0 * kPi * (double(k) / double(n));
+    }
+
     /** \brief Degrees from radians. */
     inline double toDegrees(double radians)
     {
