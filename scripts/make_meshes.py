@@ -50,8 +50,12 @@ def cube(cx, cy, cz, h):
 
 if __name__ == "__main__":
     v, f = cylinder_x(0.05, 0.95, 0.5, 0.7, 0.04, 32)
+    v2, f2 = cylinder_x(0.05, 0.95, 0.24, 0.72, 0.04, 32)
+    f += [tuple(i + len(v) for i in face) for face in f2]
+    v += v2
     write_obj(os.path.join(ROOT, "examples/meshes/vessel.obj"), v, f,
-              "a vessel: closed cylinder of radius 0.04 along x at y = 0.5, z = 0.7 (scripts/make_meshes.py)")
+              "two vessels: closed cylinders of radius 0.04 along x at (y, z) = (0.5, 0.7) and (0.24, 0.72)"
+              " (scripts/make_meshes.py)")
     v, f = octahedron(0.3642, 0.5005, 0.7004, 0.06)
     write_obj(os.path.join(ROOT, "tests/data/octahedron.obj"), v, f,
               "octahedron of radius 0.06 on the Example 1 optimum's first arc (scripts/make_meshes.py)")

@@ -25,7 +25,8 @@ endfunction()
 needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.cpp geometry/TurningPointTest.cpp
   geometry/ReachabilityToriTest.cpp
   geometry/SteeringTest.cpp)
-needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp)
+needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp
+  search/TreeOfArcsTest.cpp)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
 needleplan_test(test_cli cli/CliTest.cpp)
 needleplan_test(test_validity validity/FclArcValidatorTest.cpp)

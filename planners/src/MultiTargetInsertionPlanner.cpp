@@ -68,15 +68,6 @@ namespace needleplan
             return false;
         }
 
-        /** Tip frames no farther apart than \e spacing along \e arc from s = from to s = to (either direction). */
-        std::vector<double> samplesAlong(const Arc &arc, double from, double to, double spacing)
-        {
-            const unsigned intervals = unsigned(std::max(1.0, std::ceil(std::abs(to - from) * arc.radius / spacing)));
-            std::vector<double> s(intervals + 1);
-            for (unsigned i = 0; i <= intervals; ++i)
-                s[i] = i == intervals ? to : from + (to - from) * double(i) / double(intervals);
-            return s;
-        }
     }  // namespace
 
     MultiTargetInsertionPlanner::MultiTargetInsertionPlanner(const ob::SpaceInformationPtr &si)
@@ -88,6 +79,8 @@ namespace needleplan
                                &MultiTargetInsertionPlanner::getRotationSamples, "1:100000");
         declareParam<bool>("reachability_filter", this, &MultiTargetInsertionPlanner::setReachabilityFilter,
                            &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
+        declareParam<bool>("tree_of_arcs", this, &MultiTargetInsertionPlanner::setTreeOfArcs,
+                           &MultiTargetInsertionPlanner::getTreeOfArcs, "0,1");
         declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
                                &MultiTargetInsertionPlanner::getThreads, "0:64");
         declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
@@ -154,6 +147,12 @@ namespace needleplan
     void MultiTargetInsertionPlanner::setReachabilityFilter(bool on)
     {
         reachabilityFilter_ = on;
+        resetSearch();
+    }
+
+    void MultiTargetInsertionPlanner::setTreeOfArcs(bool on)
+    {
+        treeOfArcs_ = on;
         resetSearch();
     }
 
@@ -244,6 +243,7 @@ namespace needleplan
         SearchSettings settings;
         settings.rotationSamples = rotationSamples_;
         settings.reachabilityFilter = reachabilityFilter_;
+        settings.treeOfArcs = treeOfArcs_;
         settings.threads = threads_;
         validator_ = std::make_unique<SpaceInformationArcValidator>(si_, skinZ);
         search_ = std::make_unique<MultiTargetSearch>(space.getRadius(), *targets, validator_.get(), settings);
@@ -279,7 +279,7 @@ namespace needleplan
             OMPL_INFORM("%s: %s", getName().c_str(), plan_.reason.c_str());
             return ob::PlannerStatus::ABORT;
         }
-        pdef_->addSolutionPath(pathOf(*chain_), !complete, 0.0, getName());
+        pdef_->addSolutionPath(pathOf(plan_), !complete, 0.0, getName());
         OMPL_INFORM("%s: tissue damage %.9g after %zu of %zu ports", getName().c_str(), plan_.tissueDamage,
                     sweep_->searched(), sweep_->ports().size());
         return ob::PlannerStatus(true, !complete);
@@ -296,27 +296,38 @@ namespace needleplan
         buildTree(*chain_);
     }
 
-    std::shared_ptr<og::PathGeometric> MultiTargetInsertionPlanner::pathOf(const InsertionChain &chain) const
+    std::shared_ptr<og::PathGeometric> MultiTargetInsertionPlanner::pathOf(const Plan &plan) const
     {
+        // The plan's own steps, executed with the exact tip motions and sampled no coarser than
+        // the space's longest valid segment: inserts, retractions (past spins, spun back) and
+        // spins in place, as the needle makes them.
         auto path = std::make_shared<og::PathGeometric>(si_);
         ob::State *state = si_->allocState();
+        TipFrame tip(plan.port, plan.insertionDirection, plan.bevelDirection);
         auto append = [&](const TipFrame &frame) {
             NeedleStateSpace::setTipFrame(state, frame);
             path->append(state);
         };
+        append(tip);
         const double spacing = si_->getStateSpace()->getLongestValidSegmentLength();
-        for (std::size_t k = 0; k < chain.arcs.size(); ++k)
+        for (const PlanStep &step : plan.steps)
         {
-            const Arc &arc = chain.arcs[k];
-            // Insert (the arc's start is the port, or the spun state at the turning point) ...
-            for (double s : samplesAlong(arc, 0.0, arc.angle, spacing))
-                append(arc.frameAt(s));
-            if (k + 1 == chain.arcs.size())
-                break;
-            // ... retract along the channel just cut back to the turning point, then spin there.
-            const std::vector<double> back = samplesAlong(arc, arc.angle, chain.turnParams[k], spacing);
-            for (std::size_t i = 1; i < back.size(); ++i)
-                append(arc.frameAt(back[i]));
+            if (step.action == PlanStep::Action::Spin)
+            {
+                tip.spin(step.value);
+                append(tip);
+                continue;
+            }
+            const bool forward = step.action == PlanStep::Action::Insert;
+            const unsigned pieces = unsigned(std::max(1.0, std::ceil(step.value / spacing)));
+            const TipFrame from = tip;
+            for (unsigned i = 1; i <= pieces; ++i)
+            {
+                tip = from;
+                const double length = step.value * double(i) / double(pieces);
+                forward ? tip.insert(length, plan.radius) : tip.retract(length, plan.radius);
+                append(tip);
+            }
         }
         si_->freeState(state);
         return path;
@@ -341,21 +352,34 @@ namespace needleplan
             NeedleStateSpace::setTipFrame(treeStates_.back(), frame);
             return treeStates_.size() - 1;
         };
-        std::size_t from = vertex(chain.arcs[0].frameAt(0.0));
-        for (std::size_t k = 0; k < chain.arcs.size(); ++k)
+        const std::size_t n = chain.arcs.size();
+        std::vector<std::size_t> startVertex(n);
+        startVertex[0] = vertex(chain.arcs[0].frameAt(0.0));
+        for (std::size_t k = 0; k < n; ++k)
         {
             const Arc &arc = chain.arcs[k];
-            const double turn = k + 1 < chain.arcs.size() ? chain.turnParams[k] : 0.0;
-            std::size_t branch = from;
-            if (k + 1 < chain.arcs.size())
+            // The arcs that start on this one, by where they start.
+            std::vector<std::pair<double, std::size_t>> branches;
+            for (std::size_t c = k + 1; c < n; ++c)
+                if (chain.parent(c) == int(k))
+                    branches.emplace_back(chain.turnParams[c - 1], c);
+            std::sort(branches.begin(), branches.end());
+            std::size_t from = startVertex[k];
+            double at = 0.0;
+            for (const auto &[s, child] : branches)
             {
-                branch = vertex(arc.frameAt(turn));
-                treeEdges_.push_back({from, branch, arc.radius * turn});
+                if (s > at)
+                {
+                    const std::size_t next = vertex(arc.frameAt(s));
+                    treeEdges_.push_back({from, next, arc.radius * (s - at)});
+                    from = next;
+                    at = s;
+                }
+                startVertex[child] = from;
             }
             const std::size_t target = vertex(arc.frameAt(arc.angle));
-            treeEdges_.push_back({branch, target, arc.radius * (arc.angle - turn)});
+            treeEdges_.push_back({from, target, arc.radius * (arc.angle - at)});
             treeTargets_.push_back(target);
-            from = branch;
         }
     }
 

@@ -76,11 +76,28 @@ namespace needleplan
                 out << "   (paper " << fixed(*published, 2) << ")";
             out << "\n";
         }
+
+        /** The tree-of-arcs plan (the one written to the plan file) against the pattern's. */
+        void printTree(std::ostream &out, const Plan &tree, const Plan &pattern)
+        {
+            out << "\nTree of arcs (turning points on any arc the needle can retract to; the plan file):\n";
+            if (!tree.feasible)
+                return void(out << "  no plan\n");
+            out << "  order " << orderText(tree.order) << ", port " << tuple(tree.port, 4) << ", tissue damage "
+                << fixed(tree.tissueDamage, 5) << ", " << tree.turns << " spins";
+            if (tree.tissueDamage < pattern.tissueDamage)
+                out << " (" << fixed(100.0 * (tree.tissueDamage / pattern.tissueDamage - 1.0), 2)
+                    << " % against the paper's pattern)";
+            else
+                out << " (the paper's pattern is already optimal)";
+            out << "\n";
+        }
     }  // namespace
 
     void printSummary(std::ostream &out, const Problem &problem, const Solution &solution)
     {
-        const Plan &plan = solution.plan;
+        // The table is the paper's pattern, comparable with Table I; the tree of arcs follows.
+        const Plan &plan = solution.patternPlan;
         const PublishedReference ref = problem.reference.value_or(PublishedReference{});
         const bool withReference = problem.reference.has_value();
         if (!plan.feasible)
@@ -121,6 +138,8 @@ namespace needleplan
                   ref.tissueDamage ? fixed(*ref.tissueDamage, 4) : "");
         table.row("total retraction", fixed(plan.retractionLength, 5));
         table.row("spins / punctures", std::to_string(plan.turns) + " / " + std::to_string(plan.punctures));
+        if (problem.treeOfArcs)
+            printTree(out, solution.plan, plan);
         out << "\nOne puncture per target (the paper's Fig. 11):\n";
         printBaseline(out, "independent flexible insertions", solution.flexibleBaseline, ref.independentFlexible);
         printBaseline(out, "independent straight insertions", solution.straightBaseline, ref.independentStraight);

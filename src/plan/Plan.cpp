@@ -1,5 +1,10 @@
 #include "needleplan/plan/Plan.h"
 
+#include "needleplan/geometry/Angles.h"
+
+#include <algorithm>
+#include <stdexcept>
+
 namespace needleplan
 {
     Plan Plan::fromChain(const InsertionChain &chain)
@@ -12,23 +17,47 @@ namespace needleplan
         plan.insertionDirection = first.e2;
         plan.bevelDirection = -first.e1;
         plan.punctures = 1;
+        auto retract = [&plan](double length) {
+            plan.steps.push_back({PlanStep::Action::Retract, length, 0});
+            plan.retractionLength += length;
+        };
+        auto spin = [&plan](double angle) {
+            plan.steps.push_back({PlanStep::Action::Spin, angle, 0});
+            ++plan.turns;
+        };
+        int current = 0;                    // the arc the tip is on
+        double offset = first.angle;        // and where on it
         for (std::size_t k = 0; k < chain.arcs.size(); ++k)
         {
             const Arc &arc = chain.arcs[k];
             if (k > 0)
             {
-                const Arc &previous = chain.arcs[k - 1];
-                const double back = previous.radius * (previous.angle - chain.turnParams[k - 1]);
-                plan.steps.push_back({PlanStep::Action::Retract, back, 0});
-                plan.steps.push_back({PlanStep::Action::Spin, chain.spins[k - 1], 0});
-                plan.retractionLength += back;
-                ++plan.turns;
+                // Back along the channel to the turning point: each arc between is retracted
+                // to its start, where its spin is undone, until the arc the turning point is on.
+                const int branchArc = chain.parent(k);
+                while (current != branchArc)
+                {
+                    if (current <= 0)
+                        throw std::logic_error("Plan::fromChain: an arc starts on an arc the needle cannot retract to");
+                    retract(chain.arcs[std::size_t(current)].radius * offset);
+                    spin(wrapToPi(-chain.spins[std::size_t(current) - 1]));
+                    offset = chain.turnParams[std::size_t(current) - 1];
+                    current = chain.parent(std::size_t(current));
+                }
+                const double turn = chain.turnParams[k - 1];
+                if (turn > offset + 1e-12)
+                    throw std::logic_error("Plan::fromChain: a turning point lies beyond where the needle can retract to");
+                retract(chain.arcs[std::size_t(current)].radius * std::max(0.0, offset - turn));
+                spin(chain.spins[k - 1]);
             }
             const int target = chain.order[k] + 1;
             plan.steps.push_back({PlanStep::Action::Insert, arc.length(), target});
             plan.order.push_back(target);
             plan.tissueDamage += arc.length();
+            current = int(k);
+            offset = arc.angle;
         }
+        // Retraction after the last target is not part of the plan.
         return plan;
     }
 

@@ -49,8 +49,9 @@ namespace needleplan
         struct Node
         {
             Arc arc;
-            int parent{-1};
-            double turnParam{0.0};  // on the parent's arc
+            int parent{-1};         // the node of the arc inserted before this one
+            int branchFrom{-1};     // the node of the arc this one starts on
+            double turnParam{0.0};  // on that arc
             double spin{0.0};       // at that turning point
             double cost{0.0};       // inserted length from the port to this arc's end
             double rotation{0.0};   // of the root's first arc
@@ -90,15 +91,34 @@ namespace needleplan
             tree.leaves.push_back(node);
             return;
         }
-        const Arc arc = tree.nodes[std::size_t(node)].arc;
-        const double cost = tree.nodes[std::size_t(node)].cost;
-        const double rotation = tree.nodes[std::size_t(node)].rotation;
         const Eigen::Vector3d &target = targets_[order[depth + 1]];
-        if (settings_.reachabilityFilter && !mayReach(arc, target))
-            return;
-        for (const TurningPoint &tp : findTurningPoints(arc, target))
-            if (allowedForwardAngle(tp.next))
-                grow(tree, tree.add({tp.next, node, tp.s, tp.spin, cost + tp.next.length(), rotation}), order, depth + 1);
+        // The arcs the needle can retract to from the end of the last one, each up to where
+        // it can go: the whole last arc, then each arc it grew from, up to its branch point.
+        int on = node;
+        double upTo = tree.nodes[std::size_t(node)].arc.angle;
+        while (on >= 0)
+        {
+            Arc reachable = tree.nodes[std::size_t(on)].arc;
+            reachable.angle = upTo;
+            if (!settings_.reachabilityFilter || mayReach(reachable, target))
+                for (const TurningPoint &tp : findTurningPoints(reachable, target))
+                    if (allowedForwardAngle(tp.next))
+                    {
+                        CandidateTree::Node child;
+                        child.arc = tp.next;
+                        child.parent = node;
+                        child.branchFrom = on;
+                        child.turnParam = tp.s;
+                        child.spin = tp.spin;
+                        child.cost = tree.nodes[std::size_t(node)].cost + tp.next.length();
+                        child.rotation = tree.nodes[std::size_t(node)].rotation;
+                        grow(tree, tree.add(child), order, depth + 1);
+                    }
+            if (!settings_.treeOfArcs)
+                break;
+            upTo = tree.nodes[std::size_t(on)].turnParam;
+            on = tree.nodes[std::size_t(on)].branchFrom;
+        }
     }
 
     bool MultiTargetSearch::isChainValid(CandidateTree &tree, int leaf) const
@@ -119,21 +139,26 @@ namespace needleplan
     InsertionChain MultiTargetSearch::chainOf(const CandidateTree &tree, int leaf, const Eigen::Vector3d &port,
                                               const std::vector<int> &order) const
     {
-        std::vector<const CandidateTree::Node *> path;
+        std::vector<int> path;
         for (int n = leaf; n >= 0; n = tree.nodes[std::size_t(n)].parent)
-            path.push_back(&tree.nodes[std::size_t(n)]);
+            path.push_back(n);
         std::reverse(path.begin(), path.end());
         InsertionChain chain;
         chain.port = port;
         chain.order = order;
-        chain.rotation = path.front()->rotation;
+        chain.rotation = tree.nodes[std::size_t(path.front())].rotation;
         for (std::size_t k = 0; k < path.size(); ++k)
         {
-            chain.arcs.push_back(path[k]->arc);
-            if (k > 0)
+            const CandidateTree::Node &node = tree.nodes[std::size_t(path[k])];
+            chain.arcs.push_back(node.arc);
+            if (k == 0)
+                continue;
+            chain.turnParams.push_back(node.turnParam);
+            chain.spins.push_back(node.spin);
+            if (settings_.treeOfArcs)
             {
-                chain.turnParams.push_back(path[k]->turnParam);
-                chain.spins.push_back(path[k]->spin);
+                chain.parents.resize(path.size(), -1);
+                chain.parents[k] = int(std::find(path.begin(), path.end(), node.branchFrom) - path.begin());
             }
         }
         return chain;
@@ -157,7 +182,13 @@ namespace needleplan
             const double alpha = rotationSample(k, n);
             const Arc arc = family.arcAt(alpha);
             if (entersTissue(arc))
-                grow(tree, tree.add({arc, -1, 0.0, 0.0, arc.length(), alpha}), order, 0);
+            {
+                CandidateTree::Node root;
+                root.arc = arc;
+                root.cost = arc.length();
+                root.rotation = alpha;
+                grow(tree, tree.add(root), order, 0);
+            }
         }
         std::vector<int> ranked = tree.leaves;
         // Ties keep the chain found first (rotation index, then turning point in increasing s).

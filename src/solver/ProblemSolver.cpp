@@ -120,6 +120,7 @@ namespace needleplan
         SearchSettings settings;
         settings.rotationSamples = problem.rotationSamples;
         settings.reachabilityFilter = problem.reachabilityFilter;
+        settings.treeOfArcs = problem.treeOfArcs;
         settings.threads = threads;
         return settings;
     }
@@ -136,6 +137,16 @@ namespace needleplan
         solution.search = search.run(problem.ports);
         solution.plan = solution.search.best ? Plan::fromChain(*solution.search.best)
                                              : Plan::infeasible(infeasibilityReason(problem));
+        solution.patternPlan = solution.plan;
+        if (problem.treeOfArcs)
+        {
+            SearchSettings pattern = settings;
+            pattern.treeOfArcs = false;
+            pattern.progress = {};
+            const SearchResult patternResult =
+                MultiTargetSearch(problem.radius, problem.targets, validator.get(), pattern).run(problem.ports);
+            solution.patternPlan = patternResult.best ? Plan::fromChain(*patternResult.best) : solution.plan;
+        }
         solution.flexibleBaseline = independentFlexibleInsertions(problem.radius, problem.targets, problem.ports,
                                                                   problem.rotationSamples, validator.get());
         solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, validator.get());

@@ -755,6 +755,9 @@ namespace
         ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
         EXPECT_TRUE(s.run.err.empty()) << "--quiet: nothing on stderr\n" << describe(s.run);
         EXPECT_FALSE(hasNonFinite(s.run.out)) << describe(s.run);
+        // Both plans are printed: the paper's pattern beside Table I, then the tree of arcs.
+        EXPECT_NE(s.run.out.find("total tissue damage"), std::string::npos) << s.run.out;
+        EXPECT_NE(s.run.out.find("Tree of arcs"), std::string::npos) << s.run.out;
 
         const auto planText = readFile(s.plan);
         ASSERT_TRUE(planText) << "no plan file written\n" << describe(s.run);

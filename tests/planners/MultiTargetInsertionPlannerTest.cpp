@@ -178,7 +178,7 @@ TEST(MultiTargetInsertionPlanner, SettingsAreOmplParametersAndDataIsATreeOfArcs)
 {
     OmplExample example("paper_example1.json");
     ob::ParamSet &params = example.planner->params();
-    for (const char *name : {"rotation_samples", "reachability_filter", "threads", "port_grid_x", "port_grid_y"})
+    for (const char *name : {"rotation_samples", "reachability_filter", "tree_of_arcs", "threads", "port_grid_x", "port_grid_y"})
         EXPECT_TRUE(params.hasParam(name)) << name;
     EXPECT_TRUE(params.setParam("rotation_samples", "91"));
     EXPECT_TRUE(params.setParam("port_grid_x", "11"));

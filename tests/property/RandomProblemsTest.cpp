@@ -148,6 +148,12 @@ TEST(RandomProblems, EveryPlanReplaysAndEveryRefusalHoldsUpOnAFinerGrid)
                                                              replay::worldFromProblem(document));
             EXPECT_TRUE(report.ok) << report.summary();
             EXPECT_EQ(planToJson(solveProblem(problem, 2).plan), planToJson(solution.plan));
+            // The tree of arcs (the default) never does worse than the paper's pattern.
+            ASSERT_TRUE(solution.patternPlan.feasible);
+            EXPECT_LE(solution.plan.tissueDamage, solution.patternPlan.tissueDamage);
+            const replay::Report pattern = replay::replayPlan(json::parse(planToJson(solution.patternPlan)),
+                                                              replay::worldFromProblem(document));
+            EXPECT_TRUE(pattern.ok) << pattern.summary();
             ASSERT_TRUE(denser.plan.feasible);
             EXPECT_LE(denser.plan.tissueDamage, solution.plan.tissueDamage + 1e-12);
         }

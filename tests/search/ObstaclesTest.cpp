@@ -17,16 +17,24 @@ namespace
 {
     const std::string kOctahedron = std::string(NEEDLEPLAN_SOURCE_DIR) + "/tests/data/octahedron.obj";
 
+    /** Example 1 in the paper's pattern (the obstacles below sit on that pattern's optimum). */
     nlohmann::json example1WithObstacles(const nlohmann::json &obstacles)
     {
         std::ifstream in(examplePath("paper_example1.json"));
         nlohmann::json problem = nlohmann::json::parse(in);
         problem.erase("reference");
+        problem["search"]["tree_of_arcs"] = false;
         problem["obstacles"] = obstacles;
         return problem;
     }
 
     const Solution &example1()
+    {
+        static const Solution solution = solveProblem(parseProblem(example1WithObstacles(nlohmann::json::array()).dump()), 2);
+        return solution;
+    }
+
+    const Solution &example1Tree()
     {
         static const Solution solution = solveProblem(readProblemFile(examplePath("paper_example1.json")), 2);
         return solution;
@@ -76,18 +84,22 @@ TEST(Obstacles, TheVesselExampleClearsTheVesselWithTheNeedlesDiameter)
     const Problem problem = readProblemFile(file);
     EXPECT_EQ(problem.needleDiameter, 0.02);
     const Solution solution = solveProblem(problem, 2);
-    ASSERT_TRUE(solution.plan.feasible);
-    EXPECT_GT(solution.plan.tissueDamage, example1().plan.tissueDamage);
-    EXPECT_NE(solution.plan.port, example1().plan.port);
     const replay::World world = replay::worldFromProblemFile(file);
     EXPECT_EQ(world.meshes.size(), 1u);
     EXPECT_EQ(world.needleRadius, 0.01);
-    const replay::Report report = replayLibraryPlan(solution.plan, world);
-    EXPECT_TRUE(report.ok) << report.summary();
-    EXPECT_GT(report.minClearance, 0.0);
-    // The unobstructed optimum would pierce the vessel.
-    const replay::Report old = replayLibraryPlan(example1().plan, world);
-    EXPECT_FALSE(old.ok);
+    // Both optima move, the paper pattern's and the tree of arcs', and both new plans clear the
+    // vessels; each unobstructed optimum would pierce one.
+    for (const auto &[plan, unobstructed] : {std::pair<const Plan *, const Plan *>{&solution.patternPlan, &example1().plan},
+                                            std::pair<const Plan *, const Plan *>{&solution.plan, &example1Tree().plan}})
+    {
+        ASSERT_TRUE(plan->feasible);
+        EXPECT_GT(plan->tissueDamage, unobstructed->tissueDamage);
+        EXPECT_NE(plan->port, unobstructed->port);
+        const replay::Report report = replayLibraryPlan(*plan, world);
+        EXPECT_TRUE(report.ok) << report.summary();
+        EXPECT_GT(report.minClearance, 0.0);
+        EXPECT_FALSE(replayLibraryPlan(*unobstructed, world).ok);
+    }
 }
 
 TEST(Obstacles, TheNeedlesDiameterKeepsItFartherFromASphere)

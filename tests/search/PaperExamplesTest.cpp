@@ -21,6 +21,7 @@ namespace
         static void SetUpTestSuite()
         {
             problem_ = new Problem(readProblemFile(examplePath("paper_example1.json")));
+            problem_->treeOfArcs = false;  // Table I is the paper's pattern; the tree has its own tests
             solution_ = new Solution(solveProblem(*problem_, 2));
             world_ = new replay::World(replay::worldFromProblemFile(examplePath("paper_example1.json")));
         }
@@ -129,7 +130,8 @@ TEST_F(PaperExample1, MinimumMapIsTheMinimumOverOrders)
 
 TEST(PaperExample2, SphereLeavesTheOptimumButCutsGapsIntoTheMap)
 {
-    const Problem problem = readProblemFile(examplePath("paper_example2.json"));
+    Problem problem = readProblemFile(examplePath("paper_example2.json"));
+    problem.treeOfArcs = false;
     const Solution solution = solveProblem(problem, 2);
     ASSERT_TRUE(solution.plan.feasible);
     EXPECT_EQ(solution.plan.order, kPaperOrder);

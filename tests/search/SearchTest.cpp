@@ -121,7 +121,13 @@ TEST(MultiTargetSearch, SeededRandomProblemsGiveReplayablePlans)
             replayLibraryPlan(solution.plan, replay::worldFromProblem(nlohmann::json::parse(text)));
         EXPECT_TRUE(report.ok) << "trial " << trial << ": " << report.summary() << text;
         EXPECT_EQ(int(solution.plan.order.size()), targets);
-        EXPECT_EQ(solution.plan.turns, targets - 1);
+        // The paper's pattern spins once per later target; a tree of arcs also spins back.
+        EXPECT_EQ(solution.patternPlan.turns, targets - 1);
+        EXPECT_GE(solution.plan.turns, targets - 1);
+        EXPECT_LE(solution.plan.tissueDamage, solution.patternPlan.tissueDamage);
+        const replay::Report pattern =
+            replayLibraryPlan(solution.patternPlan, replay::worldFromProblem(nlohmann::json::parse(text)));
+        EXPECT_TRUE(pattern.ok) << "trial " << trial << ": " << pattern.summary() << text;
     }
     EXPECT_GT(feasible, 20);
 }

@@ -7,11 +7,15 @@
 
 namespace needleplan
 {
-    /** \brief The paper's insertion pattern as geometry: arc k reaches the k-th target of the
-        order; arc k+1 starts at the turning point s_k on arc k, after a spin.
+    /** \brief An insertion as geometry, a tree of arcs: arc k reaches the k-th target of the
+        order; arc k+1 starts at a turning point on an arc already inserted, after a spin.
 
-        arcs[0] starts at the port; arcs[k+1] starts at arcs[k].pointAt(turnParams[k]) with the
-        heading there, its bevel turned by spins[k]. */
+        arcs[0] starts at the port. arcs[k+1] starts at arcs[j].pointAt(turnParams[k]), with the
+        heading there and the bevel turned by spins[k], where j = parent(k + 1). In the paper's
+        pattern j = k (parents empty); in a tree of arcs j is arc k or one of the arcs it grew
+        from, and the turning point lies before the point where that arc's next arc branches
+        off, so the needle reaches it by retracting along its channel (spinning back past each
+        spin on the way). */
     struct InsertionChain
     {
         /** \brief The port, exactly as given (arcs[0].start() carries round-off). */
@@ -26,6 +30,23 @@ namespace needleplan
         std::vector<double> spins;
         /** \brief Rotation alpha (radians) of the first arc about the port-target chord. */
         double rotation{0.0};
+        /** \brief parents[k]: the arc that arc k starts on (parents[0] = -1); empty for the
+            paper's pattern, where it is k - 1. */
+        std::vector<int> parents;
+
+        /** \brief The arc that arc \e k (>= 1) starts on. */
+        int parent(std::size_t k) const
+        {
+            return parents.empty() ? int(k) - 1 : parents[k];
+        }
+        /** \brief True if some arc starts on an arc other than the one before it. */
+        bool isTree() const
+        {
+            for (std::size_t k = 1; k < parents.size(); ++k)
+                if (parents[k] != int(k) - 1)
+                    return true;
+            return false;
+        }
 
         /** \brief Tissue damage: the total length inserted. */
         double damage() const

@@ -35,6 +35,9 @@ namespace needleplan
         unsigned rotationSamples{1};
         /** \brief Whether the reachability tori pre-filter is on (never changes a result). */
         bool reachabilityFilter{true};
+        /** \brief Whether later arcs may start on any arc the needle can retract to (a tree of
+            arcs, never worse than the paper's pattern, which is solved too). */
+        bool treeOfArcs{true};
         /** \brief Optional tissue box the whole path must stay inside. */
         std::optional<AlignedBox> tissue;
         /** \brief Spherical obstacles. */

@@ -13,6 +13,9 @@ namespace needleplan
         unsigned rotationSamples{271};
         /** \brief Reject turning-point searches the reachability tori rule out (never changes a result). */
         bool reachabilityFilter{true};
+        /** \brief Let each later arc start on any arc the needle can retract to (a tree of
+            arcs), not only on the arc just inserted (the paper's pattern). */
+        bool treeOfArcs{false};
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */
         unsigned threads{1};
         /** \brief Called with (ports done, ports in all) as the map fills; may be called from

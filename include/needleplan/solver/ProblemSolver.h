@@ -15,10 +15,13 @@ namespace needleplan
     /** \brief Everything a solve produces: the maps, the plan and the paper's baselines. */
     struct Solution
     {
-        /** \brief The search over the port grid. */
+        /** \brief The search over the port grid (with a tree of arcs when the problem allows it). */
         SearchResult search;
         /** \brief The optimal plan, or an infeasible one with a reason. */
         Plan plan;
+        /** \brief The best plan of the paper's pattern (each arc from the one before), for
+            comparison; the same as plan when the problem has no tree of arcs. */
+        Plan patternPlan;
         /** \brief One flexible insertion per target, each from its own best port. */
         IndependentInsertions flexibleBaseline;
         /** \brief One straight insertion per target, each from its own best port. */

@@ -74,6 +74,14 @@ namespace needleplan
         {
             return reachabilityFilter_;
         }
+        /** \brief Lets later arcs start on any arc the needle can retract to (a tree of arcs, the
+            default) or only on the arc just inserted (the paper's pattern). */
+        void setTreeOfArcs(bool on);
+        /** \brief Whether the search grows a tree of arcs. */
+        bool getTreeOfArcs() const
+        {
+            return treeOfArcs_;
+        }
         /** \brief Worker threads (0: one per hardware thread); above 1 the validity checker must be thread-safe. */
         void setThreads(unsigned threads);
         /** \brief Worker threads. */
@@ -114,7 +122,7 @@ namespace needleplan
         /** Builds the search from the problem definition; false (with an OMPL error) if unusable. */
         bool prepare(ompl::base::PlannerStatus &failure);
         void adoptBest();
-        std::shared_ptr<ompl::geometric::PathGeometric> pathOf(const InsertionChain &chain) const;
+        std::shared_ptr<ompl::geometric::PathGeometric> pathOf(const Plan &plan) const;
         void resetSearch();
         /** Rebuilds the tree of arcs getPlannerData() exports. */
         void buildTree(const InsertionChain &chain);
@@ -130,6 +138,7 @@ namespace needleplan
         std::optional<PortGrid> portRegion_;
         unsigned rotationSamples_{271};
         bool reachabilityFilter_{true};
+        bool treeOfArcs_{true};
         unsigned threads_{1};
         std::size_t gridX_{41}, gridY_{41};
 
