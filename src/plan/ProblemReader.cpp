@@ -427,6 +427,32 @@ namespace needleplan
             }
         }
 
+        ClinicalLimits readLimits(const Field &f)
+        {
+            f.object({"max_arc_angle_deg", "max_entry_angle_deg", "max_depth", "max_insertion_length", "max_spins",
+                      "min_clearance"});
+            ClinicalLimits limits;
+            auto angle = [&f](const char *key) -> std::optional<double> {
+                if (!f.has(key))
+                    return std::nullopt;
+                const double degrees = f.at(key).positive();
+                if (degrees > 180.0)
+                    f.at(key).fail("must be at most 180 degrees, not " + formatNumber(degrees));
+                return degrees;
+            };
+            auto length = [&f](const char *key) -> std::optional<double> {
+                return f.has(key) ? std::optional<double>(f.at(key).positive()) : std::nullopt;
+            };
+            limits.maxArcAngleDeg = angle("max_arc_angle_deg");
+            limits.maxEntryAngleDeg = angle("max_entry_angle_deg");
+            limits.maxDepth = length("max_depth");
+            limits.maxInsertionLength = length("max_insertion_length");
+            if (f.has("max_spins"))
+                limits.maxSpins = unsigned(f.at("max_spins").integer(0, 1000));
+            limits.minClearance = length("min_clearance");
+            return limits;
+        }
+
         PublishedReference readReference(const Field &f)
         {
             f.object({"source", "order", "port", "insertion_direction", "insertions", "retractions",
@@ -483,7 +509,7 @@ namespace needleplan
                 throw ProblemError("malformed JSON for a problem: the document must be an object, not " +
                                    std::string(doc.type_name()));
             const Field root(doc, "");
-            root.object({"needle", "targets", "ports", "search", "tissue", "obstacles", "reference"});
+            root.object({"needle", "targets", "ports", "search", "tissue", "obstacles", "limits", "reference"});
             Problem p;
             const Field needle = root.at("needle");
             needle.object({"radius", "diameter"});
@@ -529,6 +555,8 @@ namespace needleplan
             checkTargets(targets, p);
             if (root.has("obstacles"))
                 readObstacles(root.at("obstacles"), targets, p, baseDirectory);
+            if (root.has("limits"))
+                p.limits = readLimits(root.at("limits"));
             if (root.has("reference"))
                 p.reference = readReference(root.at("reference"));
 

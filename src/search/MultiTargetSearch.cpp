@@ -35,6 +35,14 @@ namespace needleplan
             return first.e2.z() > 0.0;
         }
 
+        /** True if \e arc keeps to the limits on any single arc. */
+        bool withinArcLimits(const Arc &arc, const SearchLimits &limits)
+        {
+            if (limits.maxArcAngle && arc.angle > *limits.maxArcAngle)
+                return false;
+            return !limits.maxZ || arc.rangeAlong(Eigen::Vector3d::UnitZ()).second <= *limits.maxZ;
+        }
+
         /** The paper's pattern allows later arcs a forward angle in (0, pi). */
         bool allowedForwardAngle(const Arc &arc)
         {
@@ -102,7 +110,9 @@ namespace needleplan
             reachable.angle = upTo;
             if (!settings_.reachabilityFilter || mayReach(reachable, target))
                 for (const TurningPoint &tp : findTurningPoints(reachable, target))
-                    if (allowedForwardAngle(tp.next))
+                    if (allowedForwardAngle(tp.next) && withinArcLimits(tp.next, settings_.limits) &&
+                        !(settings_.limits.maxLength &&
+                          tree.nodes[std::size_t(node)].cost + tp.next.length() > *settings_.limits.maxLength))
                     {
                         CandidateTree::Node child;
                         child.arc = tp.next;
@@ -119,6 +129,24 @@ namespace needleplan
             upTo = tree.nodes[std::size_t(on)].turnParam;
             on = tree.nodes[std::size_t(on)].branchFrom;
         }
+    }
+
+    unsigned MultiTargetSearch::spinsOf(const CandidateTree &tree, int leaf) const
+    {
+        // One spin per later arc, plus one spin back per arc retracted to its start on the way
+        // to the arc the next one branches from.
+        std::vector<int> path;
+        for (int n = leaf; n >= 0; n = tree.nodes[std::size_t(n)].parent)
+            path.push_back(n);
+        unsigned spins = 0;
+        for (std::size_t k = path.size() - 1; k-- > 0;)
+        {
+            const int branch = tree.nodes[std::size_t(path[k])].branchFrom;
+            for (int on = path[k + 1]; on != branch; on = tree.nodes[std::size_t(on)].branchFrom)
+                ++spins;
+            ++spins;
+        }
+        return spins;
     }
 
     bool MultiTargetSearch::isChainValid(CandidateTree &tree, int leaf) const
@@ -181,7 +209,10 @@ namespace needleplan
         {
             const double alpha = rotationSample(k, n);
             const Arc arc = family.arcAt(alpha);
-            if (entersTissue(arc))
+            const SearchLimits &limits = settings_.limits;
+            if (entersTissue(arc) && withinArcLimits(arc, limits) &&
+                !(limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) &&
+                !(limits.maxLength && arc.length() > *limits.maxLength))
             {
                 CandidateTree::Node root;
                 root.arc = arc;
@@ -196,8 +227,12 @@ namespace needleplan
             return tree.nodes[std::size_t(a)].cost < tree.nodes[std::size_t(b)].cost;
         });
         for (int leaf : ranked)
+        {
+            if (settings_.limits.maxSpins && spinsOf(tree, leaf) > *settings_.limits.maxSpins)
+                continue;
             if (isChainValid(tree, leaf))
                 return chainOf(tree, leaf, port, order);
+        }
         return std::nullopt;
     }
 

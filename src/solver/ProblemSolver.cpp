@@ -1,5 +1,6 @@
 #include "needleplan/solver/ProblemSolver.h"
 
+#include "needleplan/geometry/Angles.h"
 #include "needleplan/search/CombinedArcValidator.h"
 #include "needleplan/validity/AnalyticArcValidator.h"
 #include "needleplan/validity/FclArcValidator.h"
@@ -30,9 +31,61 @@ namespace needleplan
             return "";
         }
 
-        /** One sentence saying why no plan exists, as specific as the data allow. */
-        std::string infeasibilityReason(const Problem &problem)
+        /** True if the search finds any plan for \e problem (no reasons, no baselines). */
+        bool hasPlan(const Problem &problem, unsigned threads)
         {
+            const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
+            const MultiTargetSearch search(problem.radius, problem.targets, validator.get(), settingsFor(problem, threads));
+            return search.run(problem.ports).best.has_value();
+        }
+
+        /** The limits of \e problem that, each on its own, leave no plan (its file names). */
+        std::vector<std::string> bindingLimits(const Problem &problem, unsigned threads)
+        {
+            const ClinicalLimits &all = problem.limits;
+            std::vector<std::pair<const char *, ClinicalLimits>> each;
+            auto only = [&each](const char *name, auto member, const auto &value) {
+                if (!value)
+                    return;
+                ClinicalLimits one;
+                one.*member = value;
+                each.emplace_back(name, one);
+            };
+            only("limits.max_arc_angle_deg", &ClinicalLimits::maxArcAngleDeg, all.maxArcAngleDeg);
+            only("limits.max_entry_angle_deg", &ClinicalLimits::maxEntryAngleDeg, all.maxEntryAngleDeg);
+            only("limits.max_depth", &ClinicalLimits::maxDepth, all.maxDepth);
+            only("limits.max_insertion_length", &ClinicalLimits::maxInsertionLength, all.maxInsertionLength);
+            only("limits.max_spins", &ClinicalLimits::maxSpins, all.maxSpins);
+            only("limits.min_clearance", &ClinicalLimits::minClearance, all.minClearance);
+            std::vector<std::string> binding;
+            for (const auto &[name, limits] : each)
+            {
+                Problem alone = problem;
+                alone.limits = limits;
+                if (!hasPlan(alone, threads))
+                    binding.push_back(name);
+            }
+            return binding;
+        }
+
+        /** One sentence saying why no plan exists, as specific as the data allow. */
+        std::string infeasibilityReason(const Problem &problem, unsigned threads)
+        {
+            if (problem.limits.any())
+            {
+                Problem free = problem;
+                free.limits = ClinicalLimits{};
+                if (hasPlan(free, threads))
+                {
+                    const std::vector<std::string> binding = bindingLimits(problem, threads);
+                    std::string names;
+                    for (const std::string &n : binding)
+                        names += (names.empty() ? "" : ", ") + n;
+                    return binding.empty()
+                               ? "plans exist, but none meets the clinical limits together; each alone can be met."
+                               : "plans exist, but none meets " + names + (binding.size() > 1 ? " (each alone)." : ".");
+                }
+            }
             std::string blocker;
             bool everyPortBlocked = true;
             for (std::size_t p = 0; p < problem.ports.size() && everyPortBlocked; ++p)
@@ -100,7 +153,8 @@ namespace needleplan
 
     std::shared_ptr<const ArcValidator> makeArcValidator(const Problem &problem)
     {
-        const double needleRadius = 0.5 * problem.needleDiameter;
+        // A minimum clearance is a thicker needle as far as obstacles are concerned.
+        const double needleRadius = 0.5 * problem.needleDiameter + problem.limits.minClearance.value_or(0.0);
         std::vector<Sphere> spheres = problem.spheres;
         for (Sphere &s : spheres)
             s.radius += needleRadius;  // the centre line must clear the sphere grown by the needle
@@ -121,6 +175,15 @@ namespace needleplan
         settings.rotationSamples = problem.rotationSamples;
         settings.reachabilityFilter = problem.reachabilityFilter;
         settings.treeOfArcs = problem.treeOfArcs;
+        const ClinicalLimits &limits = problem.limits;
+        if (limits.maxArcAngleDeg)
+            settings.limits.maxArcAngle = *limits.maxArcAngleDeg * kPi / 180.0;
+        if (limits.maxEntryAngleDeg)
+            settings.limits.minEntryHeadingZ = std::cos(*limits.maxEntryAngleDeg * kPi / 180.0);
+        if (limits.maxDepth)
+            settings.limits.maxZ = problem.ports.z + *limits.maxDepth;
+        settings.limits.maxLength = limits.maxInsertionLength;
+        settings.limits.maxSpins = limits.maxSpins;
         settings.threads = threads;
         return settings;
     }
@@ -136,7 +199,7 @@ namespace needleplan
         Solution solution;
         solution.search = search.run(problem.ports);
         solution.plan = solution.search.best ? Plan::fromChain(*solution.search.best)
-                                             : Plan::infeasible(infeasibilityReason(problem));
+                                             : Plan::infeasible(infeasibilityReason(problem, threads));
         solution.patternPlan = solution.plan;
         if (problem.treeOfArcs)
         {

@@ -144,7 +144,7 @@ namespace
     {
         const char *name;
         PlannerFactory make;
-        double seconds{20.0};
+        std::size_t iterations{200000};  // a budget that does not depend on the machine's speed
         bool leaksInOmpl{false};  // OMPL 1.5.2's control::SST does not free the motions it prunes
     };
 
@@ -171,12 +171,15 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
     const ob::PlannerPtr planner = GetParam().make(si);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    // SST keeps improving until its time is up (it reports its solution only then), so it gets
-    // a short limit; the others stop at their first solution.
+    // SST keeps improving until its budget is spent (it reports its solution only then), so it
+    // gets a small one; the others stop at their first solution.
     std::optional<testing_support::LeakCheckPause> pause;
     if (GetParam().leaksInOmpl)
         pause.emplace();
-    const ob::PlannerStatus status = planner->solve(GetParam().seconds);
+    std::size_t iterations = 0;
+    const std::size_t budget = GetParam().iterations;
+    const ob::PlannerStatus status =
+        planner->solve(ob::PlannerTerminationCondition([&iterations, budget] { return ++iterations > budget; }));
     ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << GetParam().name << ": " << status.asString();
 
     // Replay the controls independently from the port and check the tip ends on the target.
@@ -195,7 +198,7 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
 INSTANTIATE_TEST_SUITE_P(
     OmplControlPlanners, StockControlPlanner,
     ::testing::Values(NamedPlanner{"RRT", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::RRT>(si); }},
-                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 2.0, true},
+                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 1500, true},
                       NamedPlanner{"KPIECE1",
                                    [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::KPIECE1>(si); }},
                       NamedPlanner{"EST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::EST>(si); }},

@@ -180,6 +180,7 @@ namespace replay
                     fail("plan radius differs from the problem's");
                 p_ = vec(plan_.at("port"));
                 t_ = vec(plan_.at("insertion_direction"));
+                t0_ = t_;
                 b_ = vec(plan_.at("bevel_direction"));
                 if (std::abs(t_.norm() - 1) > 1e-9 || std::abs(b_.norm() - 1) > 1e-9 || std::abs(t_.dot(b_)) > 1e-9)
                     fail("insertion and bevel directions are not orthonormal");
@@ -194,6 +195,31 @@ namespace replay
                     fail("targets reached in another order than 'order'");
                 if (reached_.size() != world_.targets.size())
                     fail("not every target is reached");
+                checkLimits();
+            }
+
+            /** The problem's clinical limits, each against what the replay measured. */
+            void checkLimits()
+            {
+                const json &limits = world_.limits;
+                const double tol = tolerance();
+                const double entry = std::atan2(std::hypot(t0_.x(), t0_.y()), t0_.z()) * 180.0 / M_PI;
+                report_.entryAngleDeg = entry;
+                report_.maxArcAngleDeg = longestInsert_ / radius_ * 180.0 / M_PI;
+                report_.maxDepth = deepest_ - world_.skinZ;
+                if (limits.contains("max_entry_angle_deg") && entry > limits["max_entry_angle_deg"].get<double>() + 1e-9)
+                    fail("entry angle " + std::to_string(entry) + " deg above limits.max_entry_angle_deg");
+                if (limits.contains("max_arc_angle_deg") &&
+                    longestInsert_ / radius_ * 180.0 / M_PI > limits["max_arc_angle_deg"].get<double>() + 1e-9)
+                    fail("an insertion sweeps more than limits.max_arc_angle_deg");
+                if (limits.contains("max_depth") && deepest_ - world_.skinZ > limits["max_depth"].get<double>() + tol)
+                    fail("the path goes deeper than limits.max_depth");
+                if (limits.contains("max_insertion_length") && damage_ > limits["max_insertion_length"].get<double>() + tol)
+                    fail("more inserted than limits.max_insertion_length");
+                if (limits.contains("max_spins") && turns_ > limits["max_spins"].get<int>())
+                    fail("more spins than limits.max_spins");
+                if (limits.contains("min_clearance") && report_.minClearance < limits["min_clearance"].get<double>() - tol)
+                    fail("closer to an obstacle than limits.min_clearance");
             }
 
             void apply(const json &step)
@@ -214,6 +240,7 @@ namespace replay
                 if (!(length >= 0) || !std::isfinite(length))
                     return fail("insert length not finite and >= 0");
                 pieces_.push_back({p_, t_, b_, length, piece_, offset_});
+                longestInsert_ = std::max(longestInsert_, length);
                 piece_ = int(pieces_.size()) - 1;
                 sampleAndCheck(length);
                 offset_ = length;
@@ -284,6 +311,7 @@ namespace replay
             void checkPoint(const Eigen::Vector3d &p)
             {
                 const double tol = tolerance();
+                deepest_ = std::max(deepest_, p.z());
                 if (p.z() < world_.skinZ - tol && !flagged_[0]++)
                     fail("path leaves the tissue through the skin plane");
                 if (world_.hasTissue &&
@@ -340,6 +368,9 @@ namespace replay
             double damage_{0.0}, retraction_{0.0}, retractionAtLast_{0.0};
             int turns_{0};
             int flagged_[3]{0, 0, 0};
+            Eigen::Vector3d t0_{Eigen::Vector3d::UnitZ()};
+            double longestInsert_{0.0};
+            double deepest_{-1e300};
         };
     }  // namespace
 
@@ -357,6 +388,7 @@ namespace replay
             world.tissueMax = vec(problem["tissue"].at("max"));
         }
         world.needleRadius = 0.5 * problem.at("needle").value("diameter", 0.0);
+        world.limits = problem.value("limits", json::object());
         for (const json &o : problem.value("obstacles", json::array()))
         {
             if (o.at("type") == "sphere")

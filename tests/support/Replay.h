@@ -27,6 +27,7 @@ namespace replay
         std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;  // min, max
         std::vector<std::vector<Eigen::Vector3d>> meshes;  // triangles, three points each
         double needleRadius{0.0};  // half the needle's diameter: obstacles must clear it
+        nlohmann::json limits = nlohmann::json::object();  // the problem's clinical limits, if any
     };
 
     /** The world of a problem document; mesh files (ASCII STL or OBJ, read by the replay's own
@@ -44,6 +45,9 @@ namespace replay
         double tissueDamage{0.0};     // recomputed sum of insert lengths
         double retractionLength{0.0}; // recomputed retraction before the last target
         int turns{0};                 // recomputed spin count
+        double entryAngleDeg{0.0};    // insertion direction against the skin normal (+z)
+        double maxArcAngleDeg{0.0};   // the largest sweep of one insertion
+        double maxDepth{0.0};         // the deepest sampled point below the skin
         std::vector<Eigen::Vector3d> turningPoints;  // tip positions at each spin
         std::string summary() const;  // the failures, one per line
     };

@@ -153,7 +153,12 @@ TEST(OmplValidity, AStockGeometricRrtSteersAroundASphereAlongExecutableArcs)
     rrt->setGoalBias(0.2);
     rrt->setProblemDefinition(pdef);
     rrt->setup();
-    ASSERT_EQ(rrt->ob::Planner::solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+    // A budget of iterations (RRT asks the condition once per iteration), not of seconds: the
+    // outcome must not depend on the machine's speed or on a sanitizer build's. The seeded RRT
+    // needs about 40000 here.
+    std::size_t iterations = 0;
+    const ob::PlannerTerminationCondition budget([&iterations] { return ++iterations > 400000; });
+    ASSERT_EQ(rrt->solve(budget), ob::PlannerStatus::EXACT_SOLUTION);
     const auto &states = pdef->getSolutionPath()->as<og::PathGeometric>()->getStates();
     for (std::size_t i = 1; i < states.size(); ++i)
         EXPECT_GT(edgeClearance(NeedleStateSpace::getTipFrame(states[i - 1]), NeedleStateSpace::getTipFrame(states[i]),

@@ -3,6 +3,7 @@
 
 #include "needleplan/geometry/Shapes.h"
 #include "needleplan/geometry/TriangleMesh.h"
+#include "needleplan/plan/ClinicalLimits.h"
 #include "needleplan/plan/PortGrid.h"
 #include "needleplan/plan/PublishedReference.h"
 
@@ -52,6 +53,8 @@ namespace needleplan
             meshes may flag an arc whose true clearance is below this (never miss a collision).
             0 means the default, 1e-3 R. */
         double collisionTolerance{0.0};
+        /** \brief Clinical limits the plan must respect. */
+        ClinicalLimits limits;
         /** \brief Published values to print beside the result (optional, display only). */
         std::optional<PublishedReference> reference;
     };

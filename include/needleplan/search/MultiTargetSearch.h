@@ -58,6 +58,8 @@ namespace needleplan
         struct CandidateTree;
         /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree. */
         void grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const;
+        /** The spin steps the plan of one complete chain makes, spins back included. */
+        unsigned spinsOf(const CandidateTree &tree, int leaf) const;
         /** Checks the arcs of one complete chain, each at most once per tree. */
         bool isChainValid(CandidateTree &tree, int leaf) const;
         InsertionChain chainOf(const CandidateTree &tree, int leaf, const Eigen::Vector3d &port,

@@ -3,9 +3,26 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 
 namespace needleplan
 {
+    /** \brief Limits the search enforces on every chain, in the search's own terms (the
+        solver derives them from a problem's ClinicalLimits). Unset means no limit. */
+    struct SearchLimits
+    {
+        /** \brief Largest forward angle of any arc, radians. */
+        std::optional<double> maxArcAngle;
+        /** \brief Least z component of the unit heading at the port (cosine of the entry angle). */
+        std::optional<double> minEntryHeadingZ;
+        /** \brief Largest z any point of the path may reach. */
+        std::optional<double> maxZ;
+        /** \brief Largest total inserted length. */
+        std::optional<double> maxLength;
+        /** \brief Most spins in the plan (spins back included). */
+        std::optional<unsigned> maxSpins;
+    };
+
     /** \brief Settings of the multi-target search (Algorithm 1 of the paper). */
     struct SearchSettings
     {
@@ -16,6 +33,8 @@ namespace needleplan
         /** \brief Let each later arc start on any arc the needle can retract to (a tree of
             arcs), not only on the arc just inserted (the paper's pattern). */
         bool treeOfArcs{false};
+        /** \brief Clinical limits on every chain. */
+        SearchLimits limits;
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */
         unsigned threads{1};
         /** \brief Called with (ports done, ports in all) as the map fills; may be called from

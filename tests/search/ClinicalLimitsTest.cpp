@@ -1,0 +1,149 @@
+// Clinical limits: each one, set to bind, changes the plan and the replay confirms it holds; set
+// impossibly tight, it leaves no plan and the reason names it.
+#include "needleplan/plan/ProblemReader.h"
+#include "needleplan/solver/ProblemSolver.h"
+#include "support/PlanChecks.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace needleplan;
+using nlohmann::json;
+
+namespace
+{
+    /** Example 2 (with its sphere) on a coarser grid, so that each case takes a moment. */
+    json base()
+    {
+        std::ifstream in(testing_support::examplePath("paper_example2.json"));
+        json problem = json::parse(in);
+        problem.erase("reference");
+        problem["ports"]["grid"] = {11, 11};
+        problem["search"]["rotation_samples"] = 91;
+        return problem;
+    }
+
+    struct Outcome
+    {
+        Plan plan;
+        replay::Report report;
+    };
+
+    Outcome solve(const json &limits)
+    {
+        json problem = base();
+        if (!limits.empty())
+            problem["limits"] = limits;
+        Outcome out;
+        out.plan = solveProblem(parseProblem(problem.dump()), 2).plan;
+        if (out.plan.feasible)
+            out.report = testing_support::replayLibraryPlan(out.plan, replay::worldFromProblem(problem));
+        return out;
+    }
+
+    const Outcome &free()
+    {
+        static const Outcome outcome = solve(json::object());
+        return outcome;
+    }
+
+    /** The limit binds: the plan changes, stays feasible, and the replay finds the limit kept. */
+    void expectBindingChange(const json &limits)
+    {
+        const Outcome bound = solve(limits);
+        ASSERT_TRUE(bound.plan.feasible) << limits.dump() << ": " << bound.plan.reason;
+        EXPECT_NE(planToJson(bound.plan), planToJson(free().plan)) << limits.dump();
+        EXPECT_GE(bound.plan.tissueDamage, free().plan.tissueDamage) << limits.dump();
+        EXPECT_TRUE(bound.report.ok) << limits.dump() << ": " << bound.report.summary();
+    }
+
+    void expectNamedInfeasibility(const json &limits, const std::string &name)
+    {
+        const Outcome none = solve(limits);
+        EXPECT_FALSE(none.plan.feasible) << limits.dump();
+        EXPECT_NE(none.plan.reason.find(name), std::string::npos) << none.plan.reason;
+    }
+}  // namespace
+
+TEST(ClinicalLimits, TheUnlimitedPlanReplays)
+{
+    ASSERT_TRUE(free().plan.feasible);
+    EXPECT_TRUE(free().report.ok) << free().report.summary();
+}
+
+TEST(ClinicalLimits, MaximumArcAngle)
+{
+    expectBindingChange({{"max_arc_angle_deg", 0.95 * free().report.maxArcAngleDeg}});
+    expectNamedInfeasibility({{"max_arc_angle_deg", 5.0}}, "limits.max_arc_angle_deg");
+}
+
+TEST(ClinicalLimits, MaximumEntryAngle)
+{
+    expectBindingChange({{"max_entry_angle_deg", 0.8 * free().report.entryAngleDeg}});
+    expectNamedInfeasibility({{"max_entry_angle_deg", 0.5}}, "limits.max_entry_angle_deg");
+}
+
+TEST(ClinicalLimits, MaximumDepth)
+{
+    // The least-damage path seldom goes below the deepest target; in this problem (found by a
+    // seeded random search) it does, around a sphere.
+    const json problem = json::parse(R"({"needle": {"radius": 0.5364},
+        "targets": [[0.3019, 0.4645, 1.4166], [0.8104, 0.5365, 0.5146]],
+        "ports": {"x": [0, 1], "y": [0, 1], "z": 0, "grid": [9, 9]}, "search": {"rotation_samples": 61},
+        "tissue": {"min": [0, 0, 0], "max": [1, 1, 2]},
+        "obstacles": [{"type": "sphere", "center": [0.5569, 0.6134, 1.1579], "radius": 0.1149}]})");
+    auto solveWith = [&problem](const json &limits) {
+        json p = problem;
+        if (!limits.empty())
+            p["limits"] = limits;
+        Outcome out;
+        out.plan = solveProblem(parseProblem(p.dump()), 2).plan;
+        if (out.plan.feasible)
+            out.report = testing_support::replayLibraryPlan(out.plan, replay::worldFromProblem(p));
+        return out;
+    };
+    const Outcome deep = solveWith(json::object());
+    ASSERT_TRUE(deep.plan.feasible);
+    ASSERT_GT(deep.report.maxDepth, 1.4166 + 5e-3);
+    const double limit = 0.5 * (deep.report.maxDepth + 1.4166);
+    const Outcome bound = solveWith({{"max_depth", limit}});
+    ASSERT_TRUE(bound.plan.feasible) << bound.plan.reason;
+    EXPECT_NE(planToJson(bound.plan), planToJson(deep.plan));
+    EXPECT_LE(bound.report.maxDepth, limit + 1e-9);
+    EXPECT_TRUE(bound.report.ok) << bound.report.summary();
+    // Shallower than a target: impossible, and the reason says which limit.
+    expectNamedInfeasibility({{"max_depth", 1.0}}, "limits.max_depth");
+}
+
+TEST(ClinicalLimits, MaximumSpins)
+{
+    ASSERT_EQ(free().plan.turns, 3);  // the tree of arcs spins back once
+    expectBindingChange({{"max_spins", 2}});
+    expectNamedInfeasibility({{"max_spins", 1}}, "limits.max_spins");
+}
+
+TEST(ClinicalLimits, MinimumClearance)
+{
+    const double clearance = free().report.minClearance;
+    ASSERT_GT(clearance, 0.0);
+    expectBindingChange({{"min_clearance", clearance + 0.05}});
+    expectNamedInfeasibility({{"min_clearance", 5.0}}, "limits.min_clearance");
+}
+
+TEST(ClinicalLimits, MaximumInsertionLengthCutsButCannotReshapeTheLeastDamagePlan)
+{
+    const double least = free().plan.tissueDamage;
+    EXPECT_EQ(planToJson(solve({{"max_insertion_length", least + 1e-9}}).plan), planToJson(free().plan));
+    expectNamedInfeasibility({{"max_insertion_length", least - 1e-3}}, "limits.max_insertion_length");
+}
+
+TEST(ClinicalLimits, SeveralLimitsTogether)
+{
+    const json limits = {{"max_spins", 2}, {"max_entry_angle_deg", 0.9 * free().report.entryAngleDeg}};
+    const Outcome both = solve(limits);
+    if (both.plan.feasible)
+        EXPECT_TRUE(both.report.ok) << both.report.summary();
+    else
+        EXPECT_NE(both.plan.reason.find("limits"), std::string::npos) << both.plan.reason;
+}
