@@ -51,13 +51,14 @@ add_library(needleplan_core
   src/search/IndependentInsertions.cpp
   src/search/MultiTargetSearch.cpp
   src/search/PortSweep.cpp
+  src/search/Refinement.cpp
   validity/src/AnalyticArcValidator.cpp
 )
 target_include_directories(needleplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/validity/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+target_link_libraries(needleplan_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json assimp::assimp Boost::boost)
 target_compile_options(needleplan_core PRIVATE ${NEEDLEPLAN_WARNINGS})
 set_target_properties(needleplan_core PROPERTIES OUTPUT_NAME needleplan_core EXPORT_NAME core
   POSITION_INDEPENDENT_CODE ON)

@@ -80,7 +80,7 @@ namespace needleplan
         /** The tree-of-arcs plan (the one written to the plan file) against the pattern's. */
         void printTree(std::ostream &out, const Plan &tree, const Plan &pattern)
         {
-            out << "\nTree of arcs (turning points on any arc the needle can retract to; the plan file):\n";
+            out << "\nTree of arcs (turning points on any arc the needle can retract to):\n";
             if (!tree.feasible)
                 return void(out << "  no plan\n");
             out << "  order " << orderText(tree.order) << ", port " << tuple(tree.port, 4) << ", tissue damage "
@@ -139,7 +139,11 @@ namespace needleplan
         table.row("total retraction", fixed(plan.retractionLength, 5));
         table.row("spins / punctures", std::to_string(plan.turns) + " / " + std::to_string(plan.punctures));
         if (problem.treeOfArcs)
-            printTree(out, solution.plan, plan);
+            printTree(out, solution.gridPlan, plan);
+        if (problem.refine && solution.plan.feasible)
+            out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "
+                << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4) << " -> refined "
+                << fixed(solution.plan.tissueDamage, 6) << " at " << tuple(solution.plan.port, 4) << "\n";
         out << "\nOne puncture per target (the paper's Fig. 11):\n";
         printBaseline(out, "independent flexible insertions", solution.flexibleBaseline, ref.independentFlexible);
         printBaseline(out, "independent straight insertions", solution.straightBaseline, ref.independentStraight);

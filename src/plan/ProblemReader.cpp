@@ -531,10 +531,12 @@ namespace needleplan
             p.ports = readPorts(root.at("ports"));
 
             const Field search = root.at("search");
-            search.object({"rotation_samples", "reachability_filter", "collision_tolerance", "tree_of_arcs"});
+            search.object({"rotation_samples", "reachability_filter", "collision_tolerance", "tree_of_arcs", "refine"});
             p.rotationSamples = unsigned(search.at("rotation_samples").integer(1, kMaxRotationSamples));
             if (search.has("reachability_filter"))
                 p.reachabilityFilter = search.at("reachability_filter").boolean();
+            if (search.has("refine"))
+                p.refine = search.at("refine").boolean();
             if (search.has("tree_of_arcs"))
                 p.treeOfArcs = search.at("tree_of_arcs").boolean();
             if (search.has("collision_tolerance"))

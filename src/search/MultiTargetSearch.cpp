@@ -110,7 +110,10 @@ namespace needleplan
             reachable.angle = upTo;
             if (!settings_.reachabilityFilter || mayReach(reachable, target))
                 for (const TurningPoint &tp : findTurningPoints(reachable, target))
-                    if (allowedForwardAngle(tp.next) && withinArcLimits(tp.next, settings_.limits) &&
+                    // Near a double root the closed form loses digits: an arc that would miss its
+                    // target by more than 1e-10 R (the replay allows 1e-9 R) is not offered.
+                    if (tp.residual <= 1e-10 * radius_ && allowedForwardAngle(tp.next) &&
+                        withinArcLimits(tp.next, settings_.limits) &&
                         !(settings_.limits.maxLength &&
                           tree.nodes[std::size_t(node)].cost + tp.next.length() > *settings_.limits.maxLength))
                     {
@@ -195,6 +198,22 @@ namespace needleplan
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
                                                                const std::vector<int> &order) const
     {
+        std::vector<double> rotations(settings_.rotationSamples);
+        for (unsigned k = 0; k < settings_.rotationSamples; ++k)
+            rotations[k] = rotationSample(k, settings_.rotationSamples);
+        return bestChainOver(port, order, rotations);
+    }
+
+    std::optional<InsertionChain> MultiTargetSearch::bestChainAt(const Eigen::Vector3d &port,
+                                                                 const std::vector<int> &order, double rotation) const
+    {
+        return bestChainOver(port, order, {rotation});
+    }
+
+    std::optional<InsertionChain> MultiTargetSearch::bestChainOver(const Eigen::Vector3d &port,
+                                                                   const std::vector<int> &order,
+                                                                   const std::vector<double> &rotations) const
+    {
         const Eigen::Vector3d &first = targets_[order[0]];
         const FirstArcFamily family = order.size() > 1 ? FirstArcFamily(port, first, radius_, targets_[order[1]])
                                                        : FirstArcFamily(port, first, radius_);
@@ -204,12 +223,10 @@ namespace needleplan
         // would), then validate in order of damage: the first valid one is the answer, and
         // arcs of cheaper chains that turned out blocked are never checked twice.
         CandidateTree tree;
-        const unsigned n = settings_.rotationSamples;
-        for (unsigned k = 0; k < n; ++k)
+        const SearchLimits &limits = settings_.limits;
+        for (double alpha : rotations)
         {
-            const double alpha = rotationSample(k, n);
             const Arc arc = family.arcAt(alpha);
-            const SearchLimits &limits = settings_.limits;
             if (entersTissue(arc) && withinArcLimits(arc, limits) &&
                 !(limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) &&
                 !(limits.maxLength && arc.length() > *limits.maxLength))
@@ -228,7 +245,7 @@ namespace needleplan
         });
         for (int leaf : ranked)
         {
-            if (settings_.limits.maxSpins && spinsOf(tree, leaf) > *settings_.limits.maxSpins)
+            if (limits.maxSpins && spinsOf(tree, leaf) > *limits.maxSpins)
                 continue;
             if (isChainValid(tree, leaf))
                 return chainOf(tree, leaf, port, order);

@@ -200,7 +200,12 @@ namespace needleplan
         solution.search = search.run(problem.ports);
         solution.plan = solution.search.best ? Plan::fromChain(*solution.search.best)
                                              : Plan::infeasible(infeasibilityReason(problem, threads));
-        solution.patternPlan = solution.plan;
+        solution.gridPlan = solution.patternPlan = solution.plan;
+        if (problem.refine && solution.search.best)
+        {
+            const Refinement refined = refineChain(search, *solution.search.best, problem.ports);
+            solution.plan = Plan::fromChain(refined.chain);
+        }
         if (problem.treeOfArcs)
         {
             SearchSettings pattern = settings;

@@ -136,7 +136,8 @@ TEST(RandomProblems, EveryPlanReplaysAndEveryRefusalHoldsUpOnAFinerGrid)
     for (int i = 0; i < cases; ++i)
     {
         Generator generator(unsigned(1000 + i));
-        const json document = generator.problem();
+        json document = generator.problem();
+        document["search"]["refine"] = i % 4 == 0;  // a quarter also refine off the grid
         SCOPED_TRACE("case " + std::to_string(i) + ": " + document.dump());
         const Problem problem = parseProblem(document.dump());
         const Solution solution = solveProblem(problem, 1);
@@ -155,7 +156,9 @@ TEST(RandomProblems, EveryPlanReplaysAndEveryRefusalHoldsUpOnAFinerGrid)
                                                               replay::worldFromProblem(document));
             EXPECT_TRUE(pattern.ok) << pattern.summary();
             ASSERT_TRUE(denser.plan.feasible);
-            EXPECT_LE(denser.plan.tissueDamage, solution.plan.tissueDamage + 1e-12);
+            EXPECT_LE(denser.gridPlan.tissueDamage, solution.gridPlan.tissueDamage);
+            // Refinement never worsens the grid's result (and the replay above checked it).
+            EXPECT_LE(solution.plan.tissueDamage, solution.gridPlan.tissueDamage);
         }
         else
         {

@@ -55,3 +55,19 @@ TEST(TreeOfArcs, NeverWorseThanThePatternOnEveryPortAndOrder)
     const replay::Report report = replayLibraryPlan(tree.plan, replay::worldFromProblemFile(examplePath("paper_example2.json")));
     EXPECT_TRUE(report.ok) << report.summary();
 }
+
+TEST(Refinement, MovesExampleOneOffTheGridWithLessDamageAndTheSamePattern)
+{
+    Problem problem = readProblemFile(examplePath("paper_example1.json"));
+    problem.refine = true;
+    const Solution solution = solveProblem(problem, 2);
+    ASSERT_TRUE(solution.plan.feasible);
+    EXPECT_LT(solution.plan.tissueDamage, solution.gridPlan.tissueDamage);
+    EXPECT_NE(solution.plan.port, solution.gridPlan.port);
+    EXPECT_EQ(solution.plan.order, solution.gridPlan.order);
+    EXPECT_GE(solution.plan.port.x(), problem.ports.xMin);
+    EXPECT_LE(solution.plan.port.x(), problem.ports.xMax);
+    const replay::Report report =
+        replayLibraryPlan(solution.plan, replay::worldFromProblemFile(examplePath("paper_example1.json")));
+    EXPECT_TRUE(report.ok) << report.summary();
+}

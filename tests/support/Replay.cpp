@@ -266,7 +266,10 @@ namespace replay
                     return fail("retract length not finite and >= 0");
                 if (piece_ < 0)
                     return fail("retract before any insert");
-                if (offset_ <= tolerance() && length > tolerance() && pieces_[piece_].parent >= 0)
+                // At a piece's start the retraction continues on its parent: for any length once
+                // the spin that began the piece has been undone, and for any noticeable length.
+                const bool spunBack = (b_ - pieces_[piece_].b).norm() > 1e-9;
+                if (offset_ <= tolerance() && (length > tolerance() || spunBack) && pieces_[piece_].parent >= 0)
                 {
                     offset_ = pieces_[piece_].parentOffset;  // at a piece's start: continue on its parent
                     piece_ = pieces_[piece_].parent;

@@ -53,6 +53,8 @@ namespace needleplan
             meshes may flag an arc whose true clearance is below this (never miss a collision).
             0 means the default, 1e-3 R. */
         double collisionTolerance{0.0};
+        /** \brief Whether the grid's best plan is refined off the grid (port and first-arc rotation). */
+        bool refine{false};
         /** \brief Clinical limits the plan must respect. */
         ClinicalLimits limits;
         /** \brief Published values to print beside the result (optional, display only). */

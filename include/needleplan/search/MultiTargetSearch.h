@@ -45,6 +45,11 @@ namespace needleplan
         /** \brief The least-damage chain from \e port for one \e order (indices from 0). */
         std::optional<InsertionChain> bestChain(const Eigen::Vector3d &port, const std::vector<int> &order) const;
 
+        /** \brief The least-damage chain from \e port for one \e order whose first arc has
+            exactly the rotation \e rotation (radians): the continuous refinement's objective. */
+        std::optional<InsertionChain> bestChainAt(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                                  double rotation) const;
+
         /** \brief Damage maps over \e grid and the optimum, in parallel over ports. */
         SearchResult run(const PortGrid &grid) const;
 
@@ -56,6 +61,8 @@ namespace needleplan
 
     private:
         struct CandidateTree;
+        std::optional<InsertionChain> bestChainOver(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                                    const std::vector<double> &rotations) const;
         /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree. */
         void grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const;
         /** The spin steps the plan of one complete chain makes, spins back included. */

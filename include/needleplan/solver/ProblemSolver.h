@@ -5,6 +5,7 @@
 #include "needleplan/plan/Problem.h"
 #include "needleplan/search/IndependentInsertions.h"
 #include "needleplan/search/MultiTargetSearch.h"
+#include "needleplan/search/Refinement.h"
 
 #include <cstddef>
 #include <functional>
@@ -19,6 +20,8 @@ namespace needleplan
         SearchResult search;
         /** \brief The optimal plan, or an infeasible one with a reason. */
         Plan plan;
+        /** \brief The grid's best plan, before any refinement (the same as plan without it). */
+        Plan gridPlan;
         /** \brief The best plan of the paper's pattern (each arc from the one before), for
             comparison; the same as plan when the problem has no tree of arcs. */
         Plan patternPlan;
