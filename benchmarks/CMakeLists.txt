@@ -9,3 +9,9 @@ target_link_libraries(ompl_planner_benchmark PRIVATE needleplan_ompl)
 target_compile_options(ompl_planner_benchmark PRIVATE ${NEEDLEPLAN_WARNINGS})
 target_compile_definitions(ompl_planner_benchmark PRIVATE
   NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")
+
+add_executable(convergence_study convergence_study.cpp)
+target_link_libraries(convergence_study PRIVATE needleplan_fcl)
+target_compile_options(convergence_study PRIVATE ${NEEDLEPLAN_WARNINGS})
+target_compile_definitions(convergence_study PRIVATE
+  NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")
