@@ -30,9 +30,9 @@ namespace
         replay::Report report;
     };
 
-    Outcome solve(const json &limits)
+    /** \e problem solved with \e limits, and its plan replayed against those limits. */
+    Outcome solveWithLimits(json problem, const json &limits)
     {
-        json problem = base();
         if (!limits.empty())
             problem["limits"] = limits;
         Outcome out;
@@ -40,6 +40,11 @@ namespace
         if (out.plan.feasible)
             out.report = testing_support::replayLibraryPlan(out.plan, replay::worldFromProblem(problem));
         return out;
+    }
+
+    Outcome solve(const json &limits)
+    {
+        return solveWithLimits(base(), limits);
     }
 
     const Outcome &free()
@@ -93,16 +98,7 @@ TEST(ClinicalLimits, MaximumDepth)
         "ports": {"x": [0, 1], "y": [0, 1], "z": 0, "grid": [9, 9]}, "search": {"rotation_samples": 61},
         "tissue": {"min": [0, 0, 0], "max": [1, 1, 2]},
         "obstacles": [{"type": "sphere", "center": [0.5569, 0.6134, 1.1579], "radius": 0.1149}]})");
-    auto solveWith = [&problem](const json &limits) {
-        json p = problem;
-        if (!limits.empty())
-            p["limits"] = limits;
-        Outcome out;
-        out.plan = solveProblem(parseProblem(p.dump()), 2).plan;
-        if (out.plan.feasible)
-            out.report = testing_support::replayLibraryPlan(out.plan, replay::worldFromProblem(p));
-        return out;
-    };
+    auto solveWith = [&problem](const json &limits) { return solveWithLimits(problem, limits); };
     const Outcome deep = solveWith(json::object());
     ASSERT_TRUE(deep.plan.feasible);
     ASSERT_GT(deep.report.maxDepth, 1.4166 + 5e-3);
