@@ -1,7 +1,7 @@
-// Times Example 1 solved by the library's own search (what the CLI runs, with the exact
-// analytic validity checks) and by MultiTargetInsertionPlanner through the OMPL API (arcs
-// checked through a SpaceInformation with an all-valid checker, sampled at OMPL's default
-// resolution), in one run, and prints the times and their ratio.
+// Times Example 1 searched by the library's own search (the tree of arcs, with the exact
+// analytic validity checks the CLI uses) and by MultiTargetInsertionPlanner through the OMPL
+// API (the same search, its arcs checked through a SpaceInformation with an all-valid checker,
+// sampled at OMPL's default resolution), in one run, and prints the times and their ratio.
 // Usage: ompl_planner_benchmark [REPEATS]
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/planners/MultiTargetGoal.h"
@@ -74,10 +74,15 @@ int main(int argc, char **argv)
         double libraryDamage = 0.0, omplDamage = 0.0;
         for (int r = 0; r < repeats; ++r)
         {
-            library.push_back(timed([&] { libraryDamage = solveProblem(problem, threads).plan.tissueDamage; }));
+            library.push_back(timed([&] {
+                const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
+                const MultiTargetSearch search(problem.radius, problem.targets, validator.get(),
+                                               settingsFor(problem, threads));
+                libraryDamage = search.run(problem.ports).best->damage();
+            }));
             ompl.push_back(timed([&] { omplDamage = solveThroughOmpl(problem, threads); }));
         }
-        std::printf("  %-34s %-8u %10.4f %14.9f\n", "library search (the CLI)", threads, median(library), libraryDamage);
+        std::printf("  %-34s %-8u %10.4f %14.9f\n", "library search (as in the CLI)", threads, median(library), libraryDamage);
         std::printf("  %-34s %-8u %10.4f %14.9f\n", "MultiTargetInsertionPlanner (OMPL)", threads, median(ompl),
                     omplDamage);
         std::printf("  ratio OMPL / library: %.2fx; same damage: %s\n\n", median(ompl) / median(library),
