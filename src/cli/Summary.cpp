@@ -97,7 +97,9 @@ namespace needleplan
     void printSummary(std::ostream &out, const Problem &problem, const Solution &solution)
     {
         // The table is the paper's pattern, comparable with Table I; the tree of arcs follows.
-        const Plan &plan = solution.patternPlan;
+        if (!solution.patternPlan.feasible && solution.plan.feasible)
+            out << "The paper's pattern: " << solution.patternPlan.reason << "\n";
+        const Plan &plan = solution.patternPlan.feasible ? solution.patternPlan : solution.plan;
         const PublishedReference ref = problem.reference.value_or(PublishedReference{});
         const bool withReference = problem.reference.has_value();
         if (!plan.feasible)
@@ -138,7 +140,7 @@ namespace needleplan
                   ref.tissueDamage ? fixed(*ref.tissueDamage, 4) : "");
         table.row("total retraction", fixed(plan.retractionLength, 5));
         table.row("spins / punctures", std::to_string(plan.turns) + " / " + std::to_string(plan.punctures));
-        if (problem.treeOfArcs)
+        if (problem.treeOfArcs && solution.patternPlan.feasible)
             printTree(out, solution.gridPlan, plan);
         if (problem.refine && solution.plan.feasible)
             out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "

@@ -198,27 +198,40 @@ namespace needleplan
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
                                                                const std::vector<int> &order) const
     {
+        return bestChains(port, order).best;
+    }
+
+    BestChains MultiTargetSearch::bestChains(const Eigen::Vector3d &port, const std::vector<int> &order) const
+    {
         std::vector<double> rotations(settings_.rotationSamples);
         for (unsigned k = 0; k < settings_.rotationSamples; ++k)
             rotations[k] = rotationSample(k, settings_.rotationSamples);
-        return bestChainOver(port, order, rotations);
+        return bestChainsOver(port, order, rotations);
     }
 
     std::optional<InsertionChain> MultiTargetSearch::bestChainAt(const Eigen::Vector3d &port,
                                                                  const std::vector<int> &order, double rotation) const
     {
-        return bestChainOver(port, order, {rotation});
+        return bestChainsOver(port, order, {rotation}).best;
     }
 
-    std::optional<InsertionChain> MultiTargetSearch::bestChainOver(const Eigen::Vector3d &port,
-                                                                   const std::vector<int> &order,
-                                                                   const std::vector<double> &rotations) const
+    bool MultiTargetSearch::isPatternChain(const CandidateTree &tree, int leaf)
+    {
+        for (int n = leaf; tree.nodes[std::size_t(n)].parent >= 0; n = tree.nodes[std::size_t(n)].parent)
+            if (tree.nodes[std::size_t(n)].branchFrom != tree.nodes[std::size_t(n)].parent)
+                return false;
+        return true;
+    }
+
+    BestChains MultiTargetSearch::bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                                 const std::vector<double> &rotations) const
     {
         const Eigen::Vector3d &first = targets_[order[0]];
         const FirstArcFamily family = order.size() > 1 ? FirstArcFamily(port, first, radius_, targets_[order[1]])
                                                        : FirstArcFamily(port, first, radius_);
+        BestChains found;
         if (!family.exists())
-            return std::nullopt;
+            return found;
         // Enumerate every chain (closed-form turning points make that as cheap as pruning
         // would), then validate in order of damage: the first valid one is the answer, and
         // arcs of cheaper chains that turned out blocked are never checked twice.
@@ -243,14 +256,23 @@ namespace needleplan
         std::stable_sort(ranked.begin(), ranked.end(), [&tree](int a, int b) {
             return tree.nodes[std::size_t(a)].cost < tree.nodes[std::size_t(b)].cost;
         });
+        // The paper's pattern is a subset of the tree's chains, in the same relative order, so
+        // one ranking gives both bests; the arcs' validity is shared between them.
         for (int leaf : ranked)
         {
-            if (limits.maxSpins && spinsOf(tree, leaf) > *limits.maxSpins)
+            const bool pattern = !found.pattern && isPatternChain(tree, leaf);
+            if ((found.best && !pattern) || (limits.maxSpins && spinsOf(tree, leaf) > *limits.maxSpins))
                 continue;
-            if (isChainValid(tree, leaf))
-                return chainOf(tree, leaf, port, order);
+            if (!isChainValid(tree, leaf))
+                continue;
+            if (!found.best)
+                found.best = chainOf(tree, leaf, port, order);
+            if (pattern && settings_.alsoPattern)
+                found.pattern = chainOf(tree, leaf, port, order);
+            if (found.pattern || !settings_.alsoPattern)
+                break;
         }
-        return std::nullopt;
+        return found;
     }
 
     SearchResult MultiTargetSearch::run(const PortGrid &grid) const
@@ -275,6 +297,7 @@ namespace needleplan
             result.best = sweep.chainAt(*best);
             result.bestPort = *best;
         }
+        result.bestPattern = sweep.bestPattern();
         return result;
     }
 }  // namespace needleplan

@@ -48,6 +48,7 @@ namespace needleplan
       , minimum_(ports_.size(), kInfinity)
       , bestOrder_(ports_.size(), -1)
       , chains_(ports_.size())
+      , patternChains_(ports_.size())
     {
     }
 
@@ -56,7 +57,10 @@ namespace needleplan
         const std::vector<std::vector<int>> &orders = search_.orders();
         for (std::size_t o = 0; o < orders.size(); ++o)
         {
-            std::optional<InsertionChain> chain = search_.bestChain(ports_[p], orders[o]);
+            BestChains found = search_.bestChains(ports_[p], orders[o]);
+            if (found.pattern && (!patternChains_[p] || found.pattern->damage() < patternChains_[p]->damage()))
+                patternChains_[p] = std::move(found.pattern);
+            std::optional<InsertionChain> &chain = found.best;
             if (!chain)
                 continue;
             const double damage = chain->damage();
@@ -107,6 +111,15 @@ namespace needleplan
             t.join();
         searched_ = std::min(next.load(), total);
         return complete();
+    }
+
+    std::optional<InsertionChain> PortSweep::bestPattern() const
+    {
+        std::optional<std::size_t> best;
+        for (std::size_t p = 0; p < ports_.size(); ++p)
+            if (patternChains_[p] && (!best || patternChains_[p]->damage() < patternChains_[*best]->damage()))
+                best = p;
+        return best ? patternChains_[*best] : std::nullopt;
     }
 
     std::optional<std::size_t> PortSweep::bestPort() const

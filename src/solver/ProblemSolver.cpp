@@ -194,6 +194,7 @@ namespace needleplan
         const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
         SearchSettings settings = settingsFor(problem, threads);
         settings.progress = std::move(progress);
+        settings.alsoPattern = true;  // printed beside the tree of arcs
         const MultiTargetSearch search(problem.radius, problem.targets, validator.get(), settings);
 
         Solution solution;
@@ -206,15 +207,11 @@ namespace needleplan
             const Refinement refined = refineChain(search, *solution.search.best, problem.ports);
             solution.plan = Plan::fromChain(refined.chain);
         }
-        if (problem.treeOfArcs)
-        {
-            SearchSettings pattern = settings;
-            pattern.treeOfArcs = false;
-            pattern.progress = {};
-            const SearchResult patternResult =
-                MultiTargetSearch(problem.radius, problem.targets, validator.get(), pattern).run(problem.ports);
-            solution.patternPlan = patternResult.best ? Plan::fromChain(*patternResult.best) : solution.plan;
-        }
+        if (problem.treeOfArcs && solution.plan.feasible)
+            solution.patternPlan = solution.search.bestPattern
+                                       ? Plan::fromChain(*solution.search.bestPattern)
+                                       : Plan::infeasible("no plan in the paper's pattern (each arc from the one "
+                                                          "before); the tree of arcs has one.");
         solution.flexibleBaseline = independentFlexibleInsertions(problem.radius, problem.targets, problem.ports,
                                                                   problem.rotationSamples, validator.get());
         solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, validator.get());

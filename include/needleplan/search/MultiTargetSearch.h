@@ -21,6 +21,19 @@ namespace needleplan
         std::optional<InsertionChain> best;
         /** \brief Index of the best port in maps.grid (valid if best). */
         std::size_t bestPort{0};
+        /** \brief The least-damage chain of the paper's pattern over all ports and orders (only
+            if SearchSettings::alsoPattern). */
+        std::optional<InsertionChain> bestPattern;
+    };
+
+    /** \brief The best chain from one port for one order, and the best in the paper's
+        pattern (each arc starting on the one before); the two are the same without a tree. */
+    struct BestChains
+    {
+        /** \brief The least-damage chain. */
+        std::optional<InsertionChain> best;
+        /** \brief The least-damage chain of the paper's pattern (only if SearchSettings::alsoPattern). */
+        std::optional<InsertionChain> pattern;
     };
 
     /** \brief The paper's Algorithm 1 with the exact one-dimensional Algorithm 2: for every
@@ -45,6 +58,10 @@ namespace needleplan
         /** \brief The least-damage chain from \e port for one \e order (indices from 0). */
         std::optional<InsertionChain> bestChain(const Eigen::Vector3d &port, const std::vector<int> &order) const;
 
+        /** \brief The least-damage chain from \e port for one \e order, and the best of the
+            paper's pattern, from one enumeration. */
+        BestChains bestChains(const Eigen::Vector3d &port, const std::vector<int> &order) const;
+
         /** \brief The least-damage chain from \e port for one \e order whose first arc has
             exactly the rotation \e rotation (radians): the continuous refinement's objective. */
         std::optional<InsertionChain> bestChainAt(const Eigen::Vector3d &port, const std::vector<int> &order,
@@ -61,8 +78,10 @@ namespace needleplan
 
     private:
         struct CandidateTree;
-        std::optional<InsertionChain> bestChainOver(const Eigen::Vector3d &port, const std::vector<int> &order,
-                                                    const std::vector<double> &rotations) const;
+        BestChains bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                  const std::vector<double> &rotations) const;
+        /** True if every arc of the chain starts on the arc before it. */
+        static bool isPatternChain(const CandidateTree &tree, int leaf);
         /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree. */
         void grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const;
         /** The spin steps the plan of one complete chain makes, spins back included. */

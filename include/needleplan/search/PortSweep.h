@@ -72,6 +72,9 @@ namespace needleplan
         }
         /** \brief The port of the least-damage chain over the searched ports, if any. */
         std::optional<std::size_t> bestPort() const;
+        /** \brief The least-damage chain of the paper's pattern over the searched ports (only
+            with SearchSettings::alsoPattern; ties go to the lowest port, then order). */
+        std::optional<InsertionChain> bestPattern() const;
 
     private:
         void solvePort(std::size_t p);
@@ -84,6 +87,7 @@ namespace needleplan
         std::vector<double> minimum_;
         std::vector<int> bestOrder_;
         std::vector<std::optional<InsertionChain>> chains_;
+        std::vector<std::optional<InsertionChain>> patternChains_;
     };
 }  // namespace needleplan
 

@@ -33,6 +33,9 @@ namespace needleplan
         /** \brief Let each later arc start on any arc the needle can retract to (a tree of
             arcs), not only on the arc just inserted (the paper's pattern). */
         bool treeOfArcs{false};
+        /** \brief Also find the best chain of the paper's pattern (SearchResult::bestPattern),
+            from the same enumeration. */
+        bool alsoPattern{false};
         /** \brief Clinical limits on every chain. */
         SearchLimits limits;
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */

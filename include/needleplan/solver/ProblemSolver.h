@@ -23,7 +23,8 @@ namespace needleplan
         /** \brief The grid's best plan, before any refinement (the same as plan without it). */
         Plan gridPlan;
         /** \brief The best plan of the paper's pattern (each arc from the one before), for
-            comparison; the same as plan when the problem has no tree of arcs. */
+            comparison; the same as plan when the problem has no tree of arcs, infeasible with a
+            reason when only the tree has a plan. */
         Plan patternPlan;
         /** \brief One flexible insertion per target, each from its own best port. */
         IndependentInsertions flexibleBaseline;
