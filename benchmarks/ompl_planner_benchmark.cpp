@@ -4,8 +4,8 @@
 // sampled at OMPL's default resolution), in one run, and prints the times and their ratio.
 // Usage: ompl_planner_benchmark [REPEATS]
 #include "needleplan/plan/ProblemReader.h"
-#include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
+#include "needleplan/planners/ProblemSetup.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 
@@ -38,23 +38,13 @@ namespace
     /** One solve through the OMPL API; returns the tissue damage. */
     double solveThroughOmpl(const Problem &problem, unsigned threads)
     {
-        auto space = std::make_shared<NeedleStateSpace>(problem.radius);
-        ob::RealVectorBounds bounds(3);
-        for (unsigned i = 0; i < 3; ++i)
-        {
-            bounds.setLow(i, problem.tissue->min[i]);
-            bounds.setHigh(i, problem.tissue->max[i]);
-        }
-        space->setBounds(bounds);
-        auto si = std::make_shared<ob::SpaceInformation>(space);
+        auto si = std::make_shared<ob::SpaceInformation>(makeNeedleStateSpace(problem));
         si->setStateValidityChecker([](const ob::State *) { return true; });
         si->setup();
         auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-        pdef->setGoal(std::make_shared<MultiTargetGoal>(si, problem.targets, 1e-9));
         MultiTargetInsertionPlanner planner(si);
         planner.setProblemDefinition(pdef);
-        planner.setPortRegion(problem.ports);
-        planner.setRotationSamples(problem.rotationSamples);
+        applyProblem(problem, *pdef, planner);
         planner.setThreads(threads);
         planner.solve(600.0);
         return planner.getPlan().tissueDamage;

@@ -3,6 +3,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
+#include "needleplan/planners/ProblemSetup.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 #include "support/OmplSetup.h"
@@ -37,16 +38,14 @@ namespace
           : problem(readProblemFile(examplePath(file)))
         {
             testing_support::quietOmpl();
-            space = testing_support::needleSpace(problem.radius, false, problem.tissue->min, problem.tissue->max);
+            space = makeNeedleStateSpace(problem);
             si = std::make_shared<ob::SpaceInformation>(space);
             si->setStateValidityChecker(checker ? checker : [](const ob::State *) { return true; });
             si->setup();
             pdef = std::make_shared<ob::ProblemDefinition>(si);
-            pdef->setGoal(std::make_shared<MultiTargetGoal>(si, problem.targets, 1e-9));
             planner = std::make_shared<MultiTargetInsertionPlanner>(si);
             planner->setProblemDefinition(pdef);
-            planner->setPortRegion(problem.ports);
-            planner->setRotationSamples(problem.rotationSamples);
+            applyProblem(problem, *pdef, *planner);
             planner->setThreads(2);
             planner->setup();
         }
@@ -273,4 +272,17 @@ TEST(MultiTargetInsertionPlanner, RefusesWhatItCannotPlan)
     si->setup();
     MultiTargetInsertionPlanner wrong(si);
     EXPECT_THROW(wrong.setup(), ompl::Exception);
+}
+
+TEST(ProblemSetup, BoundsAreTheTissueOrThePortsAndTargetsGrownByTwoRadii)
+{
+    Problem problem = readProblemFile(examplePath("paper_example1.json"));
+    const auto withTissue = makeNeedleStateSpace(problem);
+    EXPECT_EQ(withTissue->getBounds().high[2], 2.0);
+    EXPECT_EQ(withTissue->getRadius(), 1.5);
+    problem.tissue.reset();
+    const ob::RealVectorBounds bounds = makeNeedleStateSpace(problem)->getBounds();
+    EXPECT_DOUBLE_EQ(bounds.low[0], -3.0);            // ports from x = 0, minus 2R
+    EXPECT_DOUBLE_EQ(bounds.high[2], 1.6 + 3.0);      // the deepest target plus 2R
+    EXPECT_DOUBLE_EQ(bounds.low[2], -3.0);            // the skin minus 2R
 }

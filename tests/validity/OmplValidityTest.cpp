@@ -3,6 +3,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
+#include "needleplan/planners/ProblemSetup.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 #include "needleplan/validity/ArcMotionValidator.h"
@@ -63,19 +64,16 @@ TEST(OmplValidity, ExampleTwoThroughOmplWithFclCheckersGivesTheCliPlan)
 {
     testing_support::quietOmpl();
     const Problem problem = readProblemFile(examplePath("paper_example2.json"));
-    auto space = testing_support::needleSpace(problem.radius, false, problem.tissue->min, problem.tissue->max);
-    auto si = std::make_shared<ob::SpaceInformation>(space);
+    auto si = std::make_shared<ob::SpaceInformation>(makeNeedleStateSpace(problem));
     auto environment = sphereWorld(problem.spheres);
     si->setStateValidityChecker(std::make_shared<EnvironmentValidityChecker>(si, environment, 0.0, problem.ports.z));
     si->setMotionValidator(
         std::make_shared<ArcMotionValidator>(si, std::make_shared<FclArcValidator>(environment, 0.0, 1e-4)));
     si->setup();
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    pdef->setGoal(std::make_shared<MultiTargetGoal>(si, problem.targets, 1e-9));
     MultiTargetInsertionPlanner planner(si);
     planner.setProblemDefinition(pdef);
-    planner.setPortRegion(problem.ports);
-    planner.setRotationSamples(problem.rotationSamples);
+    applyProblem(problem, *pdef, planner);
     planner.setThreads(2);
     ASSERT_EQ(planner.solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
     const Solution cli = solveProblem(problem, 2);
