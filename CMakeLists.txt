@@ -49,9 +49,12 @@ add_library(needleplan_core
   src/plan/MeshReader.cpp
   src/search/DamageMaps.cpp
   src/search/IndependentInsertions.cpp
+  src/search/CandidateTree.cpp
   src/search/MultiTargetSearch.cpp
+  src/search/OrderSearch.cpp
   src/search/PortSweep.cpp
   src/search/Refinement.cpp
+  src/search/RemainingDamageBound.cpp
   validity/src/AnalyticArcValidator.cpp
 )
 target_include_directories(needleplan_core PUBLIC

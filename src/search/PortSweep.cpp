@@ -46,7 +46,6 @@ namespace needleplan
       , visitOrder_(coarseToFine(ports_.size()))
       , perOrder_(search.orders().size(), std::vector<double>(ports_.size(), kInfinity))
       , minimum_(ports_.size(), kInfinity)
-      , bestOrder_(ports_.size(), -1)
       , chains_(ports_.size())
       , patternChains_(ports_.size())
     {
@@ -54,7 +53,17 @@ namespace needleplan
 
     void PortSweep::solvePort(std::size_t p)
     {
+        // Without the exhaustive search (search.orders() empty) only the best over orders is known.
         const std::vector<std::vector<int>> &orders = search_.orders();
+        if (orders.empty())
+        {
+            BestChains found = search_.bestChainsOverOrders(ports_[p]);
+            patternChains_[p] = std::move(found.pattern);
+            if (found.best)
+                minimum_[p] = found.best->damage();
+            chains_[p] = std::move(found.best);
+            return;
+        }
         for (std::size_t o = 0; o < orders.size(); ++o)
         {
             BestChains found = search_.bestChains(ports_[p], orders[o]);
@@ -68,7 +77,6 @@ namespace needleplan
             if (damage < minimum_[p])
             {
                 minimum_[p] = damage;
-                bestOrder_[p] = int(o);
                 chains_[p] = std::move(chain);
             }
         }

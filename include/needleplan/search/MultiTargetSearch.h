@@ -12,6 +12,12 @@
 
 namespace needleplan
 {
+    namespace detail
+    {
+        struct CandidateTree;
+        class ChainGrowth;
+    }  // namespace detail
+
     /** \brief The result of a search over a port grid. */
     struct SearchResult
     {
@@ -67,35 +73,49 @@ namespace needleplan
         std::optional<InsertionChain> bestChainAt(const Eigen::Vector3d &port, const std::vector<int> &order,
                                                   double rotation) const;
 
-        /** \brief Damage maps over \e grid and the optimum, in parallel over ports. */
+        /** \brief The least-damage chain from \e port over every order, and the best of the
+            paper's pattern, by SearchSettings::orderSearch: every order in turn, branch and
+            bound (exact), or the beam search (heuristic, without the local improvement). */
+        BestChains bestChainsOverOrders(const Eigen::Vector3d &port) const;
+
+        /** \brief Local improvement of \e chain at its port: the best chain for its order, then
+            for orders one move or swap of a target away, while one is better (each order's
+            search is cut short after a fixed node budget). Within the paper's pattern if
+            \e withinPattern. Never worse than \e chain. */
+        InsertionChain improveOrder(const InsertionChain &chain, bool withinPattern = false) const;
+
+        /** \brief Damage maps over \e grid and the optimum, in parallel over ports. With the beam
+            search the best port's chain is then improved (improveOrder). Without the
+            exhaustive search, DamageMaps::orders holds only the orders best at some port, and
+            each port's damage is in its best order's map only. */
         SearchResult run(const PortGrid &grid) const;
 
-        /** \brief Every target order, in lexicographic order. */
+        /** \brief The most targets a search takes. */
+        static constexpr std::size_t kMaxTargets = 16;
+
+        /** \brief Every target order, in lexicographic order (exhaustive search only; empty otherwise). */
         const std::vector<std::vector<int>> &orders() const
         {
             return orders_;
         }
 
     private:
-        struct CandidateTree;
         BestChains bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
                                   const std::vector<double> &rotations) const;
-        /** True if every arc of the chain starts on the arc before it. */
-        static bool isPatternChain(const CandidateTree &tree, int leaf);
-        /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree. */
-        void grow(CandidateTree &tree, int node, const std::vector<int> &order, std::size_t depth) const;
-        /** The spin steps the plan of one complete chain makes, spins back included. */
-        unsigned spinsOf(const CandidateTree &tree, int leaf) const;
-        /** Checks the arcs of one complete chain, each at most once per tree. */
-        bool isChainValid(CandidateTree &tree, int leaf) const;
-        InsertionChain chainOf(const CandidateTree &tree, int leaf, const Eigen::Vector3d &port,
-                               const std::vector<int> &order) const;
+        /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree
+            and the complete ones to \e leaves. */
+        void grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
+                  const std::vector<int> &order, std::size_t depth, std::vector<int> &leaves) const;
+        std::optional<InsertionChain> beamChain(const Eigen::Vector3d &port, const SearchSettings &settings) const;
+        DamageMaps damageMaps(const PortGrid &grid, const std::vector<std::vector<double>> &perOrder,
+                              const std::vector<std::optional<InsertionChain>> &chains) const;
 
         double radius_;
         std::vector<Eigen::Vector3d> targets_;
         const ArcValidator *validator_;
         SearchSettings settings_;
         std::vector<std::vector<int>> orders_;
+        std::vector<double> rotations_;
     };
 }  // namespace needleplan
 

@@ -50,7 +50,8 @@ namespace needleplan
         {
             return ports_;
         }
-        /** \brief perOrder()[o][p]: least damage for order o at port p (+infinity if none or not searched). */
+        /** \brief perOrder()[o][p]: least damage for order o (of the search's orders()) at port p
+            (+infinity if none or not searched); empty unless the order search is exhaustive. */
         const std::vector<std::vector<double>> &perOrder() const
         {
             return perOrder_;
@@ -59,11 +60,6 @@ namespace needleplan
         const std::vector<double> &minimum() const
         {
             return minimum_;
-        }
-        /** \brief bestOrder()[p]: the order index of minimum()[p], or -1. */
-        const std::vector<int> &bestOrder() const
-        {
-            return bestOrder_;
         }
         /** \brief The least-damage chain at port \e p, if one was found. */
         const std::optional<InsertionChain> &chainAt(std::size_t p) const
@@ -85,7 +81,6 @@ namespace needleplan
         std::size_t searched_{0};
         std::vector<std::vector<double>> perOrder_;
         std::vector<double> minimum_;
-        std::vector<int> bestOrder_;
         std::vector<std::optional<InsertionChain>> chains_;
         std::vector<std::optional<InsertionChain>> patternChains_;
     };

@@ -23,6 +23,19 @@ namespace needleplan
         std::optional<unsigned> maxSpins;
     };
 
+    /** \brief How the search chooses the order in which the targets are reached. */
+    enum class OrderSearch
+    {
+        /** Every order on its own (n! orders), which gives one damage map per order. */
+        Exhaustive,
+        /** Exact: depth-first over orders and arcs together, pruned by a lower bound on the
+            damage still to come (RemainingDamageBound); seeded by the beam search. */
+        BranchAndBound,
+        /** Heuristic: a beam search over partial chains ranked by damage plus that bound, then
+            a local improvement of the order (moves and swaps of targets). */
+        Beam
+    };
+
     /** \brief Settings of the multi-target search (Algorithm 1 of the paper). */
     struct SearchSettings
     {
@@ -36,6 +49,10 @@ namespace needleplan
         /** \brief Also find the best chain of the paper's pattern (SearchResult::bestPattern),
             from the same enumeration. */
         bool alsoPattern{false};
+        /** \brief How the target order is searched. */
+        OrderSearch orderSearch{OrderSearch::Exhaustive};
+        /** \brief Partial chains the beam search keeps per depth (also the seed of branch and bound). */
+        unsigned beamWidth{32};
         /** \brief Clinical limits on every chain. */
         SearchLimits limits;
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */

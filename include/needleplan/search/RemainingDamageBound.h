@@ -1,0 +1,25 @@
+#ifndef NEEDLEPLAN_SEARCH_REMAINING_DAMAGE_BOUND_H
+#define NEEDLEPLAN_SEARCH_REMAINING_DAMAGE_BOUND_H
+
+#include "needleplan/geometry/Arc.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace needleplan
+{
+    /** \brief A lower bound on the length still to insert to reach every one of \e remaining
+        from a chain whose later arcs may start only on \e reachable (the arcs the needle can
+        retract to) or on arcs inserted after them.
+
+        The new arcs form one connected set that touches \e reachable and holds every remaining
+        target, so their length is at least that of a Steiner tree joining the targets to the
+        reachable set. That is at least the largest target-to-set distance, and at least half
+        the minimum spanning tree over the targets and the set (an optimal Steiner tree, walked
+        around twice, visits every terminal). The bound is the larger of the two; it ignores the
+        curvature, so it is valid for any radius. Returns 0 when nothing remains and +infinity
+        when \e reachable is empty but targets remain. */
+    double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Eigen::Vector3d> &remaining);
+}  // namespace needleplan
+
+#endif

@@ -1,0 +1,108 @@
+#ifndef NEEDLEPLAN_SRC_SEARCH_CANDIDATE_TREE_H
+#define NEEDLEPLAN_SRC_SEARCH_CANDIDATE_TREE_H
+
+// Internal to the search: the chains every order search builds, and the rules by which a chain
+// may grow. Not installed.
+
+#include "needleplan/plan/InsertionChain.h"
+#include "needleplan/search/ArcValidator.h"
+#include "needleplan/search/SearchSettings.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace needleplan::detail
+{
+    /** Partial and complete chains as a tree of arcs: node k's arc starts at a turning point on
+        an arc of its parent's chain (or at the port, for a root). */
+    struct CandidateTree
+    {
+        struct Node
+        {
+            Arc arc;
+            int target{-1};         // the target this arc reaches
+            int parent{-1};         // the node of the arc inserted before this one
+            int branchFrom{-1};     // the node of the arc this one starts on
+            double turnParam{0.0};  // on that arc
+            double spin{0.0};       // at that turning point
+            double cost{0.0};       // inserted length from the port to this arc's end
+            double rotation{0.0};   // of the root's first arc
+            unsigned spins{0};      // spin steps of the plan up to this arc, spins back included
+            bool pattern{true};     // every arc so far starts on the arc before it
+            signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
+        };
+        std::vector<Node> nodes;
+
+        int add(Node node)
+        {
+            nodes.push_back(std::move(node));
+            return int(nodes.size()) - 1;
+        }
+        const Node &operator[](int n) const
+        {
+            return nodes[std::size_t(n)];
+        }
+        Node &operator[](int n)
+        {
+            return nodes[std::size_t(n)];
+        }
+        /** The arcs a next arc may start on, from the end of \e node's arc back to the port: the
+            whole last arc, then each arc it grew from, up to its branch point. */
+        std::vector<Arc> reachableArcs(int node) const;
+        /** The targets the chain ending at \e node has reached, as a bit mask. */
+        unsigned reachedMask(int node) const;
+        /** The order of the chain ending at \e node. */
+        std::vector<int> orderOf(int node) const;
+        /** The chain ending at \e node as an InsertionChain (parents filled for a tree). */
+        InsertionChain chainOf(int node, const Eigen::Vector3d &port, bool treeOfArcs) const;
+    };
+
+    /** The growth rules every order search shares: which first arcs a port offers and which arcs
+        continue a chain, under the settings' clinical limits and the tree or pattern rule. */
+    class ChainGrowth
+    {
+    public:
+        ChainGrowth(double radius, const std::vector<Eigen::Vector3d> &targets, const ArcValidator *validator,
+                    const SearchSettings &settings);
+
+        /** Adds to \e tree the first arcs from \e port to target \e first at \e rotations (the
+            FirstArcFamily convention fixed by target \e second, or none if \e second < 0) and
+            appends their nodes to \e added. */
+        void addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
+                      const std::vector<double> &rotations, std::vector<int> &added) const;
+        /** Adds to \e tree every arc from the chain ending at \e node to \e target and appends
+            their nodes to \e added, in the order of the arcs retracted to, then increasing s. */
+        void addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const;
+        /** True if every arc of the chain ending at \e node is allowed by the validator; each
+            arc is checked once per tree and the answer kept on its node. */
+        bool isChainValid(CandidateTree &tree, int node) const;
+        /** The arcs a next arc of the chain ending at \e node may start on: the reachable arcs
+            in a tree of arcs, the last arc alone in the paper's pattern. */
+        std::vector<Arc> startArcs(const CandidateTree &tree, int node) const;
+        /** remainingDamageBound for the targets the chain ending at \e node has not reached. */
+        double remainingBound(const CandidateTree &tree, int node) const;
+        /** True if the chain ending at \e node keeps to the spin limit. */
+        bool withinSpinLimit(const CandidateTree &tree, int node) const;
+
+        double radius() const
+        {
+            return radius_;
+        }
+        const std::vector<Eigen::Vector3d> &targets() const
+        {
+            return targets_;
+        }
+        const SearchSettings &settings() const
+        {
+            return settings_;
+        }
+
+    private:
+        double radius_;
+        const std::vector<Eigen::Vector3d> &targets_;
+        const ArcValidator *validator_;
+        const SearchSettings &settings_;
+    };
+}  // namespace needleplan::detail
+
+#endif

@@ -1,0 +1,271 @@
+#include "OrderSearch.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace needleplan::detail
+{
+    namespace
+    {
+        /** A bound can only be trusted to round-off: shave it so that a branch whose best
+            completion ties the incumbent in exact arithmetic is never cut by a rounding error. */
+        constexpr double kBoundSlack = 1e-9;
+
+        /** The (first, second) target pairs a search starts from; second is -1 for one target. */
+        std::vector<std::pair<int, int>> firstPairs(std::size_t n, const std::vector<int> *order)
+        {
+            std::vector<std::pair<int, int>> pairs;
+            if (order != nullptr)
+                pairs.emplace_back((*order)[0], n > 1 ? (*order)[1] : -1);
+            else
+                for (int first = 0; first < int(n); ++first)
+                    for (int second = 0; second < int(n); ++second)
+                        if (second != first || n == 1)
+                            pairs.emplace_back(first, n > 1 ? second : -1);
+            return pairs;
+        }
+
+        /** Adds the roots of every pair and records the second target each one fixes. */
+        std::vector<int> addAllRoots(const ChainGrowth &growth, CandidateTree &tree, const Eigen::Vector3d &port,
+                                     const std::vector<double> &rotations, const std::vector<int> *order,
+                                     std::vector<int> &rootSecond)
+        {
+            std::vector<int> roots;
+            for (const auto &[first, second] : firstPairs(growth.targets().size(), order))
+            {
+                growth.addRoots(tree, port, first, second, rotations, roots);
+                rootSecond.resize(tree.nodes.size(), second);
+            }
+            return roots;
+        }
+
+        /** The targets a chain ending at \e node may reach next: the one its root's rotation
+            convention fixed at depth 0, the next of a fixed order, or any not reached yet. */
+        std::vector<int> nextTargetsOf(const CandidateTree &tree, int node, std::size_t depth, std::size_t n,
+                                       const std::vector<int> *order, const std::vector<int> &rootSecond)
+        {
+            if (order != nullptr)
+                return {(*order)[depth + 1]};
+            if (depth == 0)
+                return {rootSecond[std::size_t(node)]};
+            const unsigned reached = tree.reachedMask(node);
+            std::vector<int> next;
+            for (int t = 0; t < int(n); ++t)
+                if ((reached & (1u << unsigned(t))) == 0)
+                    next.push_back(t);
+            return next;
+        }
+
+        double keyOf(const ChainGrowth &growth, const CandidateTree &tree, int node)
+        {
+            return tree[node].cost + growth.remainingBound(tree, node) * (1.0 - kBoundSlack);
+        }
+
+        /** \e nodes with their keys, in increasing key (ties keep the order given). */
+        std::vector<std::pair<double, int>> rankedByKey(const ChainGrowth &growth, const CandidateTree &tree,
+                                                        const std::vector<int> &nodes)
+        {
+            std::vector<std::pair<double, int>> ranked;
+            ranked.reserve(nodes.size());
+            for (int node : nodes)
+                if (growth.withinSpinLimit(tree, node))
+                    ranked.emplace_back(keyOf(growth, tree, node), node);
+            std::stable_sort(ranked.begin(), ranked.end(),
+                             [](const auto &a, const auto &b) { return a.first < b.first; });
+            return ranked;
+        }
+
+        /** The order with the target at \e from moved to \e to. */
+        std::vector<int> moved(std::vector<int> order, std::size_t from, std::size_t to)
+        {
+            const int target = order[from];
+            order.erase(order.begin() + std::ptrdiff_t(from));
+            order.insert(order.begin() + std::ptrdiff_t(to), target);
+            return order;
+        }
+
+        /** Every order one move of a target (to any other place) or one swap of two targets away,
+            each once, moves first. */
+        std::vector<std::vector<int>> neighbours(const std::vector<int> &order)
+        {
+            std::vector<std::vector<int>> result;
+            const std::size_t n = order.size();
+            auto addNew = [&result, &order](std::vector<int> candidate) {
+                if (candidate != order && std::find(result.begin(), result.end(), candidate) == result.end())
+                    result.push_back(std::move(candidate));
+            };
+            for (std::size_t from = 0; from < n; ++from)
+                for (std::size_t to = 0; to < n; ++to)
+                    addNew(moved(order, from, to));
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t j = i + 1; j < n; ++j)
+                {
+                    std::vector<int> swapped = order;
+                    std::swap(swapped[i], swapped[j]);
+                    addNew(std::move(swapped));
+                }
+            return result;
+        }
+    }  // namespace
+
+    BranchAndBound::BranchAndBound(const ChainGrowth &growth, const Eigen::Vector3d &port,
+                                   const std::vector<double> &rotations)
+      : growth_(growth), port_(port), rotations_(rotations)
+    {
+    }
+
+    void BranchAndBound::setIncumbent(const std::optional<InsertionChain> &incumbent)
+    {
+        if (!incumbent)
+            return;
+        best_ = incumbent->damage();
+        found_.best = incumbent;
+        if (growth_.settings().treeOfArcs && !incumbent->isTree() && best_ < bestPattern_)
+        {
+            bestPattern_ = best_;
+            found_.pattern = incumbent;
+        }
+    }
+
+    bool BranchAndBound::wantsPattern() const
+    {
+        return growth_.settings().alsoPattern && growth_.settings().treeOfArcs;
+    }
+
+    bool BranchAndBound::prunable(int node, double key) const
+    {
+        return key >= best_ && (!wantsPattern() || !tree_[node].pattern || key >= bestPattern_);
+    }
+
+    bool BranchAndBound::blocked(int node) const
+    {
+        for (int n = node; n >= 0; n = tree_[n].parent)
+            if (tree_[n].valid == 0)
+                return true;
+        return false;
+    }
+
+    BestChains BranchAndBound::solve(const std::vector<int> *order)
+    {
+        order_ = order;
+        tree_ = CandidateTree();
+        rootSecond_.clear();
+        expanded_ = 0;
+        const std::vector<int> roots = addAllRoots(growth_, tree_, port_, rotations_, order_, rootSecond_);
+        for (const auto &[key, root] : rankedByKey(growth_, tree_, roots))
+        {
+            // Roots are pattern chains and in increasing key: the first that cannot win ends it.
+            if (prunable(root, key) || exhausted())
+                break;
+            descend(root, 0);
+        }
+        if (growth_.settings().alsoPattern && !growth_.settings().treeOfArcs)
+            found_.pattern = found_.best;
+        return found_;
+    }
+
+    void BranchAndBound::descend(int node, std::size_t depth)
+    {
+        const std::size_t n = growth_.targets().size();
+        if (depth + 1 == n)
+        {
+            offerLeaf(node);
+            return;
+        }
+        if (++expanded_ > nodeBudget_)
+            return;
+        // Children live above this mark and are dropped when the branch is done.
+        const std::size_t mark = tree_.nodes.size();
+        std::vector<int> children;
+        for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond_))
+            growth_.addChildren(tree_, node, target, children);
+        for (const auto &[key, child] : rankedByKey(growth_, tree_, children))
+        {
+            if (blocked(node) || exhausted())
+                break;
+            if (!prunable(child, key))
+                descend(child, depth + 1);
+        }
+        tree_.nodes.resize(mark);
+    }
+
+    void BranchAndBound::offerLeaf(int node)
+    {
+        const double cost = tree_[node].cost;
+        const bool better = cost < best_;
+        const bool betterPattern = wantsPattern() && tree_[node].pattern && cost < bestPattern_;
+        if (!(better || betterPattern) || !growth_.isChainValid(tree_, node))
+            return;
+        const InsertionChain chain = tree_.chainOf(node, port_, growth_.settings().treeOfArcs);
+        if (better)
+        {
+            best_ = cost;
+            found_.best = chain;
+        }
+        if (betterPattern)
+        {
+            bestPattern_ = cost;
+            found_.pattern = chain;
+        }
+    }
+
+    std::optional<InsertionChain> beamSearch(const ChainGrowth &growth, const Eigen::Vector3d &port,
+                                             const std::vector<double> &rotations, unsigned width)
+    {
+        const std::size_t n = growth.targets().size();
+        CandidateTree tree;
+        std::vector<int> rootSecond;
+        std::vector<int> level = addAllRoots(growth, tree, port, rotations, nullptr, rootSecond);
+        for (std::size_t depth = 0;; ++depth)
+        {
+            // The beam: the least keys among the chains the validator allows (their earlier
+            // arcs were checked when they entered the beam one depth up).
+            std::vector<int> beam;
+            for (const auto &[key, node] : rankedByKey(growth, tree, level))
+            {
+                if (beam.size() == width)
+                    break;
+                if (growth.isChainValid(tree, node))
+                    beam.push_back(node);
+            }
+            if (beam.empty())
+                return std::nullopt;
+            if (depth + 1 == n)
+                return tree.chainOf(beam.front(), port, growth.settings().treeOfArcs);
+            level.clear();
+            for (int node : beam)
+                for (int target : nextTargetsOf(tree, node, depth, n, nullptr, rootSecond))
+                    growth.addChildren(tree, node, target, level);
+        }
+    }
+
+    InsertionChain improveOrder(const ChainGrowth &growth, const Eigen::Vector3d &port,
+                                const std::vector<double> &rotations, InsertionChain start, std::size_t nodeBudget)
+    {
+        auto bestFor = [&](const std::vector<int> &order, const InsertionChain &incumbent) {
+            BranchAndBound search(growth, port, rotations);
+            search.setIncumbent(incumbent);
+            search.setNodeBudget(nodeBudget);
+            return *search.solve(&order).best;
+        };
+        InsertionChain current = bestFor(start.order, start);
+        const std::size_t n = current.order.size();
+        for (std::size_t pass = 0; pass < n * n; ++pass)
+        {
+            bool improved = false;
+            for (const std::vector<int> &order : neighbours(current.order))
+            {
+                InsertionChain candidate = bestFor(order, current);
+                if (candidate.damage() < current.damage())
+                {
+                    current = std::move(candidate);
+                    improved = true;
+                    break;
+                }
+            }
+            if (!improved)
+                break;
+        }
+        return current;
+    }
+}  // namespace needleplan::detail

@@ -1,0 +1,75 @@
+#ifndef NEEDLEPLAN_SRC_SEARCH_ORDER_SEARCH_H
+#define NEEDLEPLAN_SRC_SEARCH_ORDER_SEARCH_H
+
+// Internal to the search: the order searches beyond the exhaustive one, at one port. Not installed.
+
+#include "CandidateTree.h"
+
+#include "needleplan/search/MultiTargetSearch.h"
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace needleplan::detail
+{
+    /** Best chains from one port over every order (or one fixed order), depth first over the
+        order and the arcs together. A branch is cut when its damage plus the bound on the damage
+        still to come (remainingDamageBound) cannot beat the best chain found so far; siblings are
+        tried in increasing order of that sum, so good chains come early and cut the most. */
+    class BranchAndBound
+    {
+    public:
+        BranchAndBound(const ChainGrowth &growth, const Eigen::Vector3d &port, const std::vector<double> &rotations);
+
+        /** Starts from \e incumbent (a valid chain, e.g. the beam's) if given: only strictly
+            better chains replace it. */
+        void setIncumbent(const std::optional<InsertionChain> &incumbent);
+        /** Stops after \e nodes expansions (the answer is then the best found, not proven optimal). */
+        void setNodeBudget(std::size_t nodes)
+        {
+            nodeBudget_ = nodes;
+        }
+        /** Searches every order, or only \e order if given. */
+        BestChains solve(const std::vector<int> *order = nullptr);
+        /** True if the last solve() ran out of its node budget. */
+        bool exhausted() const
+        {
+            return expanded_ > nodeBudget_;
+        }
+
+    private:
+        bool wantsPattern() const;
+        bool prunable(int node, double key) const;
+        bool blocked(int node) const;
+        void descend(int node, std::size_t depth);
+        void offerLeaf(int node);
+
+        const ChainGrowth &growth_;
+        Eigen::Vector3d port_;
+        const std::vector<double> &rotations_;
+        const std::vector<int> *order_{nullptr};
+        std::vector<int> rootSecond_;  // the second target each root's rotation convention fixed
+        CandidateTree tree_;
+        double best_{std::numeric_limits<double>::infinity()};
+        double bestPattern_{std::numeric_limits<double>::infinity()};
+        BestChains found_;
+        std::size_t nodeBudget_{std::numeric_limits<std::size_t>::max()};
+        std::size_t expanded_{0};
+    };
+
+    /** The beam search: all first arcs of every (first, second) target pair, then depth by
+        depth the \e width partial chains of least damage plus remainingDamageBound, each
+        checked by the validator when it enters the beam. Returns the best complete chain. */
+    std::optional<InsertionChain> beamSearch(const ChainGrowth &growth, const Eigen::Vector3d &port,
+                                             const std::vector<double> &rotations, unsigned width);
+
+    /** Local improvement of \e start: the best chain for its own order, then for each order one
+        move or swap of targets away, taking the first that is better, until none is (each
+        order's search cut at \e nodeBudget expansions). */
+    InsertionChain improveOrder(const ChainGrowth &growth, const Eigen::Vector3d &port,
+                                const std::vector<double> &rotations, InsertionChain start, std::size_t nodeBudget);
+}  // namespace needleplan::detail
+
+#endif
