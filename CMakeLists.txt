@@ -47,6 +47,8 @@ add_library(needleplan_core
   src/plan/PlanWriter.cpp
   src/plan/ProblemReader.cpp
   src/plan/MeshReader.cpp
+  src/plan/RandomProblem.cpp
+  src/plan/ProblemWriter.cpp
   src/search/DamageMaps.cpp
   src/search/IndependentInsertions.cpp
   src/search/CandidateTree.cpp

@@ -15,3 +15,7 @@ target_link_libraries(convergence_study PRIVATE needleplan_fcl)
 target_compile_options(convergence_study PRIVATE ${NEEDLEPLAN_WARNINGS})
 target_compile_definitions(convergence_study PRIVATE
   NEEDLEPLAN_EXAMPLE1="${PROJECT_SOURCE_DIR}/examples/paper_example1.json")
+
+add_executable(order_search_benchmark order_search_benchmark.cpp)
+target_link_libraries(order_search_benchmark PRIVATE needleplan_fcl Boost::program_options)
+target_compile_options(order_search_benchmark PRIVATE ${NEEDLEPLAN_WARNINGS})

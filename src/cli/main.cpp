@@ -10,6 +10,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 namespace po = boost::program_options;
@@ -24,6 +25,29 @@ namespace
 
     const char *kUsage = "usage: needleplan plan PROBLEM.json [-o PLAN.json] [--map MAP.csv] [--threads N] "
                          "[--no-prefilter] [--quiet]";
+
+    /** "6 orders, exhaustive", "branch and bound over 40320 orders", "beam search (width 1024)". */
+    std::string orderSearchText(const Problem &problem)
+    {
+        const std::size_t n = problem.targets.size();
+        double orders = 1.0;
+        for (std::size_t i = 2; i <= n; ++i)
+            orders *= double(i);
+        std::ostringstream text;
+        switch (orderSearchFor(n, problem.orderSearch))
+        {
+            case OrderSearch::Exhaustive:
+                text << orders << " orders, exhaustive";
+                break;
+            case OrderSearch::BranchAndBound:
+                text << "branch and bound over " << orders << " orders";
+                break;
+            case OrderSearch::Beam:
+                text << "beam search over " << orders << " orders (width " << problem.beamWidth << ")";
+                break;
+        }
+        return text.str();
+    }
 
     /** Progress on stderr: rewritten in place on a terminal, a few lines otherwise. */
     class ProgressReporter
@@ -100,8 +124,8 @@ namespace
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
         std::cout << "needleplan: " << o.problem << "\n  " << problem.targets.size() << " targets, "
-                  << problem.ports.nx << " x " << problem.ports.ny << " ports, " << solution.search.maps.orders.size()
-                  << " orders, N12 = " << problem.rotationSamples << ", reachability filter "
+                  << problem.ports.nx << " x " << problem.ports.ny << " ports, " << orderSearchText(problem)
+                  << ", N12 = " << problem.rotationSamples << ", reachability filter "
                   << (problem.reachabilityFilter ? "on" : "off") << ", solved in " << seconds << " s\n\n";
         printSummary(std::cout, problem, solution);
 

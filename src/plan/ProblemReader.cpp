@@ -17,8 +17,14 @@ namespace needleplan
     {
         using nlohmann::json;
 
-        /** Most targets the exhaustive order search accepts (7! orders). */
-        constexpr std::size_t kMaxTargets = 7;
+        /** Most targets a problem may have (the search's limit). */
+        constexpr std::size_t kMaxTargets = 16;
+        /** Most targets the exhaustive order search takes (8! orders). */
+        constexpr std::size_t kMaxExhaustiveTargets = 8;
+        /** Most targets branch and bound takes: it is exact, so its time grows exponentially. */
+        constexpr std::size_t kMaxExactTargets = 10;
+        /** Widest beam accepted. */
+        constexpr long long kMaxBeamWidth = 1000000;
         /** Most first arcs (orders x ports x rotations) one search may try: about a minute. */
         constexpr double kMaxFirstArcs = 2e9;
         constexpr std::size_t kMaxPorts = 1000000;
@@ -427,6 +433,26 @@ namespace needleplan
             }
         }
 
+        /** search.order_search: "auto" (unset) or a search that can take \e targets targets. */
+        std::optional<OrderSearch> readOrderSearch(const Field &f, std::size_t targets)
+        {
+            const std::string name = f.string();
+            if (name == "auto")
+                return std::nullopt;
+            for (OrderSearch search : {OrderSearch::Exhaustive, OrderSearch::BranchAndBound, OrderSearch::Beam})
+                if (name == orderSearchName(search))
+                {
+                    const std::size_t most = search == OrderSearch::Exhaustive       ? kMaxExhaustiveTargets
+                                             : search == OrderSearch::BranchAndBound ? kMaxExactTargets
+                                                                                     : kMaxTargets;
+                    if (targets > most)
+                        f.fail("'" + name + "' takes at most " + std::to_string(most) + " targets, not " +
+                               std::to_string(targets) + "; use \"beam\" or \"auto\"");
+                    return search;
+                }
+            f.fail("must be \"auto\", \"exhaustive\", \"branch_and_bound\" or \"beam\", not \"" + name + "\"");
+        }
+
         ClinicalLimits readLimits(const Field &f)
         {
             f.object({"max_arc_angle_deg", "max_entry_angle_deg", "max_depth", "max_insertion_length", "max_spins",
@@ -531,7 +557,8 @@ namespace needleplan
             p.ports = readPorts(root.at("ports"));
 
             const Field search = root.at("search");
-            search.object({"rotation_samples", "reachability_filter", "collision_tolerance", "tree_of_arcs", "refine"});
+            search.object({"rotation_samples", "reachability_filter", "collision_tolerance", "tree_of_arcs", "refine",
+                           "order_search", "beam_width"});
             p.rotationSamples = unsigned(search.at("rotation_samples").integer(1, kMaxRotationSamples));
             if (search.has("reachability_filter"))
                 p.reachabilityFilter = search.at("reachability_filter").boolean();
@@ -539,6 +566,10 @@ namespace needleplan
                 p.refine = search.at("refine").boolean();
             if (search.has("tree_of_arcs"))
                 p.treeOfArcs = search.at("tree_of_arcs").boolean();
+            if (search.has("order_search"))
+                p.orderSearch = readOrderSearch(search.at("order_search"), n);
+            if (search.has("beam_width"))
+                p.beamWidth = unsigned(search.at("beam_width").integer(1, kMaxBeamWidth));
             if (search.has("collision_tolerance"))
             {
                 p.collisionTolerance = search.at("collision_tolerance").positive();
@@ -562,13 +593,15 @@ namespace needleplan
             if (root.has("reference"))
                 p.reference = readReference(root.at("reference"));
 
-            double orders = 1.0;
-            for (std::size_t i = 2; i <= n; ++i)
-                orders *= double(i);
+            // The first arcs tried: one set per order, or per (first, second) pair of targets.
+            double orders = n > 1 ? double(n) * double(n - 1) : 1.0;
+            if (orderSearchFor(n, p.orderSearch) == OrderSearch::Exhaustive)
+                for (std::size_t i = 3; i <= n; ++i)
+                    orders *= double(i);
             const double work = orders * double(p.ports.size()) * double(p.rotationSamples);
             if (work > kMaxFirstArcs)
                 search.at("rotation_samples")
-                    .fail("the search would try " + formatNumber(work) + " first arcs (orders x ports x rotations), "
+                    .fail("the search would try " + formatNumber(work) + " first arcs (target orders, or target pairs without the exhaustive search, x ports x rotations), "
                           "more than the limit of " + formatNumber(kMaxFirstArcs) + "; reduce it, ports.grid or targets");
             return p;
         }

@@ -102,9 +102,13 @@ namespace needleplan
             for (const Eigen::Vector3d &target : problem.targets)
                 for (std::size_t p = 0; p < problem.ports.size(); ++p)
                     if ((target - problem.ports.port(p)).norm() <= 2.0 * problem.radius)
-                        return "no port and target order admits the insertion pattern: for every first arc some "
-                               "target has no turning point, or every candidate path leaves the tissue or touches "
-                               "an obstacle.";
+                        return orderSearchFor(problem.targets.size(), problem.orderSearch) == OrderSearch::Beam
+                                   ? "the beam search (a heuristic: search.beam_width " +
+                                         std::to_string(problem.beamWidth) +
+                                         ") found no plan; a wider beam may find one, or none may exist."
+                                   : "no port and target order admits the insertion pattern: for every first arc "
+                                     "some target has no turning point, or every candidate path leaves the tissue "
+                                     "or touches an obstacle.";
             std::ostringstream out;
             out << "every target is farther than 2R = " << 2.0 * problem.radius
                 << " from every port, so no first arc of the needle reaches any of them.";
@@ -119,11 +123,21 @@ namespace needleplan
         };
         if (!(problem.radius > 0.0) || !std::isfinite(problem.radius))
             fail("needle.radius", "must be a finite number > 0");
-        if (problem.targets.empty() || problem.targets.size() > 7)
-            fail("targets", "must hold 1 to 7 targets");
+        if (problem.targets.empty() || problem.targets.size() > MultiTargetSearch::kMaxTargets)
+            fail("targets", "must hold 1 to " + std::to_string(MultiTargetSearch::kMaxTargets) + " targets");
+        if (orderSearchFor(problem.targets.size(), problem.orderSearch) == OrderSearch::Exhaustive &&
+            problem.targets.size() > 8)
+            fail("search.order_search", "the exhaustive search takes at most 8 targets");
+        if (problem.beamWidth < 1)
+            fail("search.beam_width", "must be >= 1");
         for (std::size_t i = 0; i < problem.targets.size(); ++i)
+        {
             if (!problem.targets[i].allFinite())
                 fail("targets[" + std::to_string(i) + "]", "must be finite");
+            for (std::size_t j = 0; j < i; ++j)
+                if ((problem.targets[i] - problem.targets[j]).norm() <= 1e-9 * problem.radius)
+                    fail("targets[" + std::to_string(i) + "]", "coincides with targets[" + std::to_string(j) + "]");
+        }
         const PortGrid &g = problem.ports;
         if (g.nx < 1 || g.ny < 1 || !std::isfinite(g.xMin) || !std::isfinite(g.xMax) || !std::isfinite(g.yMin) ||
             !std::isfinite(g.yMax) || !std::isfinite(g.z) || g.xMin > g.xMax || g.yMin > g.yMax)
@@ -175,6 +189,8 @@ namespace needleplan
         settings.rotationSamples = problem.rotationSamples;
         settings.reachabilityFilter = problem.reachabilityFilter;
         settings.treeOfArcs = problem.treeOfArcs;
+        settings.orderSearch = orderSearchFor(problem.targets.size(), problem.orderSearch);
+        settings.beamWidth = problem.beamWidth;
         const ClinicalLimits &limits = problem.limits;
         if (limits.maxArcAngleDeg)
             settings.limits.maxArcAngle = *limits.maxArcAngleDeg * kPi / 180.0;
@@ -210,8 +226,11 @@ namespace needleplan
         if (problem.treeOfArcs && solution.plan.feasible)
             solution.patternPlan = solution.search.bestPattern
                                        ? Plan::fromChain(*solution.search.bestPattern)
-                                       : Plan::infeasible("no plan in the paper's pattern (each arc from the one "
-                                                          "before); the tree of arcs has one.");
+                                       : Plan::infeasible(settings.orderSearch == OrderSearch::Beam
+                                                              ? "the beam search found no plan in the paper's pattern "
+                                                                "(each arc from the one before); it found a tree of arcs."
+                                                              : "no plan in the paper's pattern (each arc from the one "
+                                                                "before); the tree of arcs has one.");
         solution.flexibleBaseline = independentFlexibleInsertions(problem.radius, problem.targets, problem.ports,
                                                                   problem.rotationSamples, validator.get());
         solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, validator.get());

@@ -472,6 +472,25 @@ namespace
             {"TooManyPorts", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [1001, 1000]})"),
              "field 'ports.grid'"},
             {"RotationSamplesZero", with("search", R"({"rotation_samples": 0})"), "field 'search.rotation_samples'"},
+            {"OrderSearchUnknown", with("search", R"({"rotation_samples": 12, "order_search": "greedy"})"),
+             "field 'search.order_search'"},
+            {"OrderSearchNumber", with("search", R"({"rotation_samples": 12, "order_search": 2})"),
+             "field 'search.order_search'"},
+            {"ExhaustiveNineTargets",
+             valid()
+                 .set("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24]])")
+                 .set("search", R"({"rotation_samples": 12, "order_search": "exhaustive"})"),
+             "field 'search.order_search'"},
+            {"BranchAndBoundElevenTargets",
+             valid()
+                 .set("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30]])")
+                 .set("search", R"({"rotation_samples": 12, "order_search": "branch_and_bound"})"),
+             "field 'search.order_search'"},
+            {"SeventeenTargets", with("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30], [0.65, 0.64, 1.33], [0.70, 0.68, 1.36], [0.75, 0.72, 1.39], [0.80, 0.76, 1.42], [0.85, 0.80, 1.45], [0.90, 0.84, 1.48]])"), "field 'targets'"},
+            {"BeamWidthZero", with("search", R"({"rotation_samples": 12, "beam_width": 0})"),
+             "field 'search.beam_width'"},
+            {"BeamWidthFloat", with("search", R"({"rotation_samples": 12, "beam_width": 2.5})"),
+             "field 'search.beam_width'"},
             {"RotationSamplesNegative", with("search", R"({"rotation_samples": -36})"),
              "field 'search.rotation_samples'"},
             {"SearchTooLarge",
@@ -791,6 +810,29 @@ namespace
         const replay::World world = replay::worldFromProblemFile(problem.string());
         const replay::Report report = replay::replayPlanFile(s.plan.string(), world);
         EXPECT_TRUE(report.ok) << report.summary();
+    }
+
+    TEST(CliPlan, ATenTargetSeedCloudIsPlannedByTheBeamSearchAndReplays)
+    {
+        // examples/seed_cloud_10.json on a coarser grid: ten targets go to the beam search.
+        std::ifstream in(std::string(NEEDLEPLAN_SOURCE_DIR) + "/examples/seed_cloud_10.json");
+        json doc = json::parse(in);
+        doc["ports"]["grid"] = {4, 4};
+        doc["search"]["rotation_samples"] = 24;
+        doc["search"]["beam_width"] = 128;
+        const fs::path problem = writeProblem(doc.dump());
+        const SolvedFiles s = solve(problem, {"--quiet"});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        EXPECT_NE(s.run.out.find("beam search"), std::string::npos) << s.run.out;
+        const replay::Report report =
+            replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+        EXPECT_TRUE(report.ok) << report.summary();
+        const auto plan = parseJson(*readFile(s.plan));
+        ASSERT_TRUE(plan && plan->contains("order"));
+        std::vector<int> order = (*plan)["order"].get<std::vector<int>>();
+        std::sort(order.begin(), order.end());
+        EXPECT_EQ(order, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+        EXPECT_EQ((*plan)["punctures"], 1);
     }
 
     TEST(CliPlan, ThreadCountDoesNotChangeTheFiles)

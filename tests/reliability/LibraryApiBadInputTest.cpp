@@ -104,9 +104,22 @@ INSTANTIATE_TEST_SUITE_P(
         ThrowingCase{"SolveNegativeRadius", [] { solveProblem(with([](Problem &p) { p.radius = -1; })); }, "needle.radius"},
         ThrowingCase{"SolveInfiniteRadius", [] { solveProblem(with([](Problem &p) { p.radius = kInf; })); }, "needle.radius"},
         ThrowingCase{"SolveNoTargets", [] { solveProblem(with([](Problem &p) { p.targets.clear(); })); }, "targets"},
-        ThrowingCase{"SolveEightTargets",
-                     [] { solveProblem(with([](Problem &p) { p.targets.assign(8, Eigen::Vector3d(0.5, 0.5, 1)); })); },
+        ThrowingCase{"SolveSeventeenTargets",
+                     [] { solveProblem(with([](Problem &p) { p.targets.assign(17, Eigen::Vector3d(0.5, 0.5, 1)); })); },
                      "targets"},
+        ThrowingCase{"SolveCoincidentTargets",
+                     [] { solveProblem(with([](Problem &p) { p.targets[1] = p.targets[0]; })); }, "targets[1]"},
+        ThrowingCase{"SolveNineTargetsExhaustively",
+                     [] {
+                         solveProblem(with([](Problem &p) {
+                             for (int k = 0; k < 7; ++k)  // nine in all
+                                 p.targets.emplace_back(0.1 * k + 0.2, 0.5, 1.0);
+                             p.orderSearch = OrderSearch::Exhaustive;
+                         }));
+                     },
+                     "search.order_search"},
+        ThrowingCase{"SolveZeroBeamWidth", [] { solveProblem(with([](Problem &p) { p.beamWidth = 0; })); },
+                     "search.beam_width"},
         ThrowingCase{"SolveNaNTarget",
                      [] { solveProblem(with([](Problem &p) { p.targets[1] = Eigen::Vector3d(kNaN, 0, 1); })); },
                      "targets[1]"},
@@ -186,10 +199,10 @@ INSTANTIATE_TEST_SUITE_P(
                      "rotation"}),
     [](const ::testing::TestParamInfo<ThrowingCase> &info) { return std::string(info.param.name); });
 
-TEST(LibraryApi, CoincidentAndCollinearTargetsGiveACleanAnswer)
+// Coincident targets are bad input (SolveCoincidentTargets above); collinear ones are a problem.
+TEST(LibraryApi, CollinearTargetsGiveACleanAnswer)
 {
     for (const auto &targets : std::vector<std::vector<Eigen::Vector3d>>{
-             {{0.5, 0.4, 1.0}, {0.5, 0.4, 1.0}},  // coincident: no second turning point
              {{0.5, 0.4, 0.6}, {0.5, 0.4, 1.0}, {0.5, 0.4, 1.4}}})  // on one vertical line
     {
         const Problem problem = with([&](Problem &p) { p.targets = targets; });

@@ -6,6 +6,7 @@
 #include "needleplan/plan/ClinicalLimits.h"
 #include "needleplan/plan/PortGrid.h"
 #include "needleplan/plan/PublishedReference.h"
+#include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>
 #include <optional>
@@ -39,6 +40,11 @@ namespace needleplan
         /** \brief Whether later arcs may start on any arc the needle can retract to (a tree of
             arcs, never worse than the paper's pattern, which is solved too). */
         bool treeOfArcs{true};
+        /** \brief The target-order search; unset means automatic (orderSearchFor in
+            ProblemSolver.h: exhaustive up to 5 targets, branch and bound up to 8, beam beyond). */
+        std::optional<OrderSearch> orderSearch;
+        /** \brief Partial chains the beam search keeps per depth. */
+        unsigned beamWidth{1024};
         /** \brief Optional tissue box the whole path must stay inside. */
         std::optional<AlignedBox> tissue;
         /** \brief Spherical obstacles. */

@@ -36,6 +36,31 @@ namespace needleplan
         Beam
     };
 
+    /** \brief The order search for \e targets targets: \e requested if set, else automatic:
+        exhaustive up to 5 targets (it also gives one damage map per order and is the fastest
+        there), branch and bound up to 8, the beam search beyond. */
+    inline OrderSearch orderSearchFor(std::size_t targets, std::optional<OrderSearch> requested = std::nullopt)
+    {
+        if (requested)
+            return *requested;
+        return targets <= 5 ? OrderSearch::Exhaustive : targets <= 8 ? OrderSearch::BranchAndBound : OrderSearch::Beam;
+    }
+
+    /** \brief "exhaustive", "branch_and_bound" or "beam", as in problem files. */
+    inline const char *orderSearchName(OrderSearch search)
+    {
+        switch (search)
+        {
+            case OrderSearch::Exhaustive:
+                return "exhaustive";
+            case OrderSearch::BranchAndBound:
+                return "branch_and_bound";
+            case OrderSearch::Beam:
+                break;
+        }
+        return "beam";
+    }
+
     /** \brief Settings of the multi-target search (Algorithm 1 of the paper). */
     struct SearchSettings
     {
@@ -52,7 +77,7 @@ namespace needleplan
         /** \brief How the target order is searched. */
         OrderSearch orderSearch{OrderSearch::Exhaustive};
         /** \brief Partial chains the beam search keeps per depth (also the seed of branch and bound). */
-        unsigned beamWidth{32};
+        unsigned beamWidth{1024};
         /** \brief Clinical limits on every chain. */
         SearchLimits limits;
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */

@@ -1,0 +1,96 @@
+#include "needleplan/plan/ProblemWriter.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace needleplan
+{
+    namespace
+    {
+        using nlohmann::ordered_json;
+
+        ordered_json point(const Eigen::Vector3d &p)
+        {
+            return ordered_json::array({p.x(), p.y(), p.z()});
+        }
+
+        ordered_json searchSection(const Problem &p)
+        {
+            const Problem defaults;
+            ordered_json search;
+            search["rotation_samples"] = p.rotationSamples;
+            if (p.reachabilityFilter != defaults.reachabilityFilter)
+                search["reachability_filter"] = p.reachabilityFilter;
+            if (p.treeOfArcs != defaults.treeOfArcs)
+                search["tree_of_arcs"] = p.treeOfArcs;
+            if (p.refine != defaults.refine)
+                search["refine"] = p.refine;
+            if (p.orderSearch)
+                search["order_search"] = orderSearchName(*p.orderSearch);
+            if (p.beamWidth != defaults.beamWidth)
+                search["beam_width"] = p.beamWidth;
+            if (p.collisionTolerance > 0.0)
+                search["collision_tolerance"] = p.collisionTolerance;
+            return search;
+        }
+
+        ordered_json obstacles(const Problem &p, const std::string &meshBase)
+        {
+            ordered_json list = ordered_json::array();
+            for (const Sphere &s : p.spheres)
+                list.push_back({{"type", "sphere"}, {"center", point(s.center)}, {"radius", s.radius}});
+            for (const AlignedBox &b : p.boxes)
+                list.push_back({{"type", "box"}, {"min", point(b.min)}, {"max", point(b.max)}});
+            for (const MeshObstacle &m : p.meshes)
+            {
+                const std::string file =
+                    meshBase.empty() ? m.file : std::filesystem::path(m.file).lexically_relative(meshBase).string();
+                list.push_back({{"type", "mesh"}, {"file", file}});
+            }
+            return list;
+        }
+
+        ordered_json limits(const ClinicalLimits &l)
+        {
+            ordered_json out = ordered_json::object();
+            if (l.maxArcAngleDeg)
+                out["max_arc_angle_deg"] = *l.maxArcAngleDeg;
+            if (l.maxEntryAngleDeg)
+                out["max_entry_angle_deg"] = *l.maxEntryAngleDeg;
+            if (l.maxDepth)
+                out["max_depth"] = *l.maxDepth;
+            if (l.maxInsertionLength)
+                out["max_insertion_length"] = *l.maxInsertionLength;
+            if (l.maxSpins)
+                out["max_spins"] = *l.maxSpins;
+            if (l.minClearance)
+                out["min_clearance"] = *l.minClearance;
+            return out;
+        }
+    }  // namespace
+
+    std::string problemToJson(const Problem &p, const std::string &meshBase)
+    {
+        ordered_json doc;
+        doc["needle"] = {{"radius", p.radius}};
+        if (p.needleDiameter > 0.0)
+            doc["needle"]["diameter"] = p.needleDiameter;
+        doc["targets"] = ordered_json::array();
+        for (const Eigen::Vector3d &t : p.targets)
+            doc["targets"].push_back(point(t));
+        doc["ports"] = {{"x", {p.ports.xMin, p.ports.xMax}},
+                        {"y", {p.ports.yMin, p.ports.yMax}},
+                        {"z", p.ports.z},
+                        {"grid", {p.ports.nx, p.ports.ny}}};
+        doc["search"] = searchSection(p);
+        if (p.tissue)
+            doc["tissue"] = {{"min", point(p.tissue->min)}, {"max", point(p.tissue->max)}};
+        if (!p.spheres.empty() || !p.boxes.empty() || !p.meshes.empty())
+            doc["obstacles"] = obstacles(p, meshBase);
+        const ordered_json limitSection = limits(p.limits);
+        if (!limitSection.empty())
+            doc["limits"] = limitSection;
+        return doc.dump(2) + "\n";
+    }
+}  // namespace needleplan
