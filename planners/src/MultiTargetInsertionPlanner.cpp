@@ -26,7 +26,7 @@ namespace needleplan
     {
         constexpr double kInfinity = std::numeric_limits<double>::infinity();
         /** The exhaustive order search enumerates n! orders. */
-        constexpr std::size_t kMaxTargets = 7;
+        constexpr std::size_t kMaxTargets = MultiTargetSearch::kMaxTargets;
 
         /** Every digit, so a benchmark database holds the damage the plan has. */
         std::string fullPrecision(double value)
@@ -81,6 +81,10 @@ namespace needleplan
                            &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
         declareParam<bool>("tree_of_arcs", this, &MultiTargetInsertionPlanner::setTreeOfArcs,
                            &MultiTargetInsertionPlanner::getTreeOfArcs, "0,1");
+        declareParam<std::string>("order_search", this, &MultiTargetInsertionPlanner::setOrderSearch,
+                                  &MultiTargetInsertionPlanner::getOrderSearch, "auto,exhaustive,branch_and_bound,beam");
+        declareParam<unsigned>("beam_width", this, &MultiTargetInsertionPlanner::setBeamWidth,
+                               &MultiTargetInsertionPlanner::getBeamWidth, "1:1000000");
         declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
                                &MultiTargetInsertionPlanner::getThreads, "0:64");
         declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
@@ -156,6 +160,33 @@ namespace needleplan
         resetSearch();
     }
 
+    void MultiTargetInsertionPlanner::setOrderSearch(const std::string &name)
+    {
+        if (name == "auto")
+            orderSearch_.reset();
+        else if (name == orderSearchName(OrderSearch::Exhaustive))
+            orderSearch_ = OrderSearch::Exhaustive;
+        else if (name == orderSearchName(OrderSearch::BranchAndBound))
+            orderSearch_ = OrderSearch::BranchAndBound;
+        else if (name == orderSearchName(OrderSearch::Beam))
+            orderSearch_ = OrderSearch::Beam;
+        else
+            return OMPL_ERROR("%s: order_search must be auto, exhaustive, branch_and_bound or beam, not '%s'",
+                              getName().c_str(), name.c_str());
+        resetSearch();
+    }
+
+    std::string MultiTargetInsertionPlanner::getOrderSearch() const
+    {
+        return orderSearch_ ? orderSearchName(*orderSearch_) : "auto";
+    }
+
+    void MultiTargetInsertionPlanner::setBeamWidth(unsigned width)
+    {
+        beamWidth_ = std::max(1u, width);
+        resetSearch();
+    }
+
     void MultiTargetInsertionPlanner::setThreads(unsigned threads)
     {
         threads_ = threads;
@@ -223,6 +254,12 @@ namespace needleplan
             failure = ob::PlannerStatus::INVALID_GOAL;
             return false;
         }
+        if (orderSearch_ == OrderSearch::Exhaustive && targets->size() > 8)
+        {
+            OMPL_ERROR("%s: the exhaustive order search takes at most 8 targets", getName().c_str());
+            failure = ob::PlannerStatus::INVALID_GOAL;
+            return false;
+        }
         std::vector<Eigen::Vector3d> ports;
         double skinZ = -kInfinity;
         if (portRegion_)
@@ -244,6 +281,8 @@ namespace needleplan
         settings.rotationSamples = rotationSamples_;
         settings.reachabilityFilter = reachabilityFilter_;
         settings.treeOfArcs = treeOfArcs_;
+        settings.orderSearch = orderSearchFor(targets->size(), orderSearch_);
+        settings.beamWidth = beamWidth_;
         settings.threads = threads_;
         validator_ = std::make_unique<SpaceInformationArcValidator>(si_, skinZ);
         search_ = std::make_unique<MultiTargetSearch>(space.getRadius(), *targets, validator_.get(), settings);
@@ -291,6 +330,9 @@ namespace needleplan
         if (!best)
             return;
         chain_ = sweep_->chainAt(*best);
+        // As in MultiTargetSearch::run, the beam's answer is improved once every port is searched.
+        if (sweep_->complete() && orderSearchFor(chain_->order.size(), orderSearch_) == OrderSearch::Beam)
+            chain_ = search_->improveOrder(*chain_);
         plan_ = Plan::fromChain(*chain_);
         bestDamage_ = chain_->damage();
         buildTree(*chain_);

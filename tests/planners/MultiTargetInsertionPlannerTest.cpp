@@ -217,6 +217,31 @@ TEST(MultiTargetInsertionPlanner, SettingsAreOmplParametersAndDataIsATreeOfArcs)
     EXPECT_NEAR(length, example.planner->getPlan().tissueDamage, 1e-12);
 }
 
+TEST(MultiTargetInsertionPlanner, TenTargetsGoToTheBeamSearchAndTheOrderSearchIsAParameter)
+{
+    OmplExample example("seed_cloud_10.json");  // its sphere is not in this checker
+    ob::ParamSet &params = example.planner->params();
+    EXPECT_EQ(params.getParam("order_search")->getValue(), "auto");
+    EXPECT_TRUE(params.setParam("port_grid_x", "3"));
+    EXPECT_TRUE(params.setParam("port_grid_y", "3"));
+    EXPECT_TRUE(params.setParam("rotation_samples", "24"));
+    EXPECT_TRUE(params.setParam("beam_width", "64"));
+    params.setParam("order_search", "greedy");  // refused with an error: the value stays
+    EXPECT_EQ(example.planner->getOrderSearch(), "auto");
+    EXPECT_TRUE(params.setParam("order_search", "beam"));
+    ASSERT_EQ(example.planner->solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
+    const Plan &plan = example.planner->getPlan();
+    EXPECT_EQ(plan.order.size(), 10u);
+    EXPECT_EQ(plan.punctures, 1);
+    EXPECT_TRUE(example.replaySolutionPath().ok);
+    replay::World world = replay::worldFromProblemFile(examplePath("seed_cloud_10.json"));
+    world.spheres.clear();
+    const replay::Report report = replayLibraryPlan(plan, world);
+    EXPECT_TRUE(report.ok) << report.summary();
+    EXPECT_TRUE(params.setParam("order_search", "exhaustive"));  // more than 8 targets: refused at solve
+    EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::INVALID_GOAL);
+}
+
 TEST(MultiTargetInsertionPlanner, UsesStartStatesAsPortsWithoutAPortRegion)
 {
     OmplExample example("paper_example1.json");

@@ -4,6 +4,7 @@
 #include "needleplan/plan/InsertionChain.h"
 #include "needleplan/plan/Plan.h"
 #include "needleplan/plan/PortGrid.h"
+#include "needleplan/search/SearchSettings.h"
 
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -11,6 +12,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace needleplan
@@ -82,6 +84,19 @@ namespace needleplan
         {
             return treeOfArcs_;
         }
+        /** \brief The target-order search: "auto" (the default: exhaustive up to 5 targets,
+            branch and bound up to 8, beam beyond), "exhaustive", "branch_and_bound" or "beam".
+            An unknown name is refused with an error and leaves the setting as it was. */
+        void setOrderSearch(const std::string &name);
+        /** \brief The target-order search's name. */
+        std::string getOrderSearch() const;
+        /** \brief Partial chains the beam search keeps per depth (>= 1). */
+        void setBeamWidth(unsigned width);
+        /** \brief Partial chains the beam search keeps per depth. */
+        unsigned getBeamWidth() const
+        {
+            return beamWidth_;
+        }
         /** \brief Worker threads (0: one per hardware thread); above 1 the validity checker must be thread-safe. */
         void setThreads(unsigned threads);
         /** \brief Worker threads. */
@@ -139,6 +154,8 @@ namespace needleplan
         unsigned rotationSamples_{271};
         bool reachabilityFilter_{true};
         bool treeOfArcs_{true};
+        std::optional<OrderSearch> orderSearch_;  // unset: automatic
+        unsigned beamWidth_{1024};
         unsigned threads_{1};
         std::size_t gridX_{41}, gridY_{41};
 
