@@ -26,7 +26,8 @@ needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.c
   geometry/ReachabilityToriTest.cpp
   geometry/SteeringTest.cpp)
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp
-  search/TreeOfArcsTest.cpp search/ClinicalLimitsTest.cpp search/OrderSearchTest.cpp)
+  search/TreeOfArcsTest.cpp search/ClinicalLimitsTest.cpp search/OrderSearchTest.cpp
+  search/IntermediateTurnsTest.cpp)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp)
 needleplan_test(test_cli cli/CliTest.cpp)
 needleplan_test(test_validity validity/FclArcValidatorTest.cpp)

@@ -78,9 +78,14 @@ namespace needleplan
         }
 
         /** The tree-of-arcs plan (the one written to the plan file) against the pattern's. */
-        void printTree(std::ostream &out, const Plan &tree, const Plan &pattern)
+        void printTree(std::ostream &out, const Problem &problem, const Plan &tree, const Plan &pattern)
         {
-            out << "\nTree of arcs (turning points on any arc the needle can retract to):\n";
+            if (problem.intermediateTurns > 0)
+                out << "\nBest plan (" << (problem.treeOfArcs ? "a tree of arcs, " : "")
+                    << "up to " << problem.intermediateTurns << " intermediate turn"
+                    << (problem.intermediateTurns > 1 ? "s" : "") << " per target):\n";
+            else
+                out << "\nTree of arcs (turning points on any arc the needle can retract to):\n";
             if (!tree.feasible)
                 return void(out << "  no plan\n");
             out << "  order " << orderText(tree.order) << ", port " << tuple(tree.port, 4) << ", tissue damage "
@@ -119,8 +124,9 @@ namespace needleplan
             switch (step.action)
             {
                 case PlanStep::Action::Insert:
-                    table.row("insertion " + std::to_string(insertion + 1) + " (target " +
-                                  std::to_string(step.reachesTarget) + ")",
+                    table.row("insertion " + std::to_string(insertion + 1) +
+                                  (step.reachesTarget > 0 ? " (target " + std::to_string(step.reachesTarget) + ")"
+                                                          : " (to a turn)"),
                               fixed(step.value, 5), listAt(ref.insertions, insertion, 5));
                     ++insertion;
                     break;
@@ -140,8 +146,8 @@ namespace needleplan
                   ref.tissueDamage ? fixed(*ref.tissueDamage, 4) : "");
         table.row("total retraction", fixed(plan.retractionLength, 5));
         table.row("spins / punctures", std::to_string(plan.turns) + " / " + std::to_string(plan.punctures));
-        if (problem.treeOfArcs && solution.patternPlan.feasible)
-            printTree(out, solution.gridPlan, plan);
+        if ((problem.treeOfArcs || problem.intermediateTurns > 0) && solution.patternPlan.feasible)
+            printTree(out, problem, solution.gridPlan, plan);
         if (problem.refine && solution.plan.feasible)
             out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "
                 << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4) << " -> refined "

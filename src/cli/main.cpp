@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -24,7 +25,7 @@ namespace
     constexpr int kExitNoPlan = 2;
 
     const char *kUsage = "usage: needleplan plan PROBLEM.json [-o PLAN.json] [--map MAP.csv] [--threads N] "
-                         "[--no-prefilter] [--quiet]";
+                         "[--no-prefilter] [--pareto N] [--quiet]";
 
     /** "6 orders, exhaustive", "branch and bound over 40320 orders", "beam search (width 1024)". */
     std::string orderSearchText(const Problem &problem)
@@ -34,7 +35,7 @@ namespace
         for (std::size_t i = 2; i <= n; ++i)
             orders *= double(i);
         std::ostringstream text;
-        switch (orderSearchFor(n, problem.orderSearch))
+        switch (orderSearchFor(n, problem.orderSearch, problem.intermediateTurns))
         {
             case OrderSearch::Exhaustive:
                 text << orders << " orders, exhaustive";
@@ -79,6 +80,7 @@ namespace
     {
         std::string command, problem, planPath, mapPath;
         int threads{0};
+        int pareto{-1};  // print least damage for 0 .. pareto intermediate turns
         bool noPrefilter{false}, quiet{false};
     };
 
@@ -90,6 +92,7 @@ namespace
             "map", po::value(&o.mapPath), "write the damage maps (CSV) here")(
             "threads", po::value(&o.threads), "worker threads (default: all hardware threads)")(
             "no-prefilter", po::bool_switch(&o.noPrefilter), "switch the reachability tori pre-filter off")(
+            "pareto", po::value(&o.pareto), "also print the least damage with 0 .. N intermediate turns (N <= 3)")(
             "quiet", po::bool_switch(&o.quiet), "no progress on stderr");
         po::options_description hidden;
         hidden.add_options()("command", po::value(&o.command))("problem", po::value(&o.problem));
@@ -110,7 +113,41 @@ namespace
                                                                        : "unknown command '" + o.command + "'");
         if (o.threads < 0 || o.threads > 256)
             throw po::error("--threads must be between 0 (all hardware threads) and 256");
+        if (vm.count("pareto") && (o.pareto < 0 || o.pareto > 3))
+            throw po::error("--pareto must be between 0 and 3");
         return o;
+    }
+
+    /** The trade-off between spins and damage: the best plan with at most 0, 1, ... intermediate
+        turns per target, each solved on its own. */
+    void printPareto(const Problem &problem, const Options &o)
+    {
+        std::cout << "\nIntermediate turns against tissue damage (--pareto; each row allows up to that many per target):\n"
+                  << "  turns  tissue damage   spins  order      port\n";
+        for (int k = 0; k <= o.pareto; ++k)
+        {
+            Problem limited = problem;
+            limited.intermediateTurns = unsigned(k);
+            const auto start = std::chrono::steady_clock::now();
+            const Plan plan = solveProblem(limited, unsigned(o.threads)).plan;
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::ostringstream row;
+            row << "  " << std::left << std::setw(7) << k;
+            if (plan.feasible)
+            {
+                std::string order;
+                for (int t : plan.order)
+                    order += (order.empty() ? "" : "-") + std::to_string(t);
+                std::ostringstream port;
+                port << std::fixed << std::setprecision(4) << "(" << plan.port.x() << ", " << plan.port.y() << ")";
+                row << std::setw(16) << std::fixed << std::setprecision(5) << plan.tissueDamage << std::setw(7)
+                    << plan.turns << std::setw(11) << order << std::setw(18) << port.str();
+            }
+            else
+                row << std::setw(41) << "no plan";
+            row << std::defaultfloat << std::setprecision(3) << " (" << seconds << " s)";
+            std::cout << row.str() << "\n";
+        }
     }
 
     int run(const Options &o)
@@ -128,6 +165,8 @@ namespace
                   << ", N12 = " << problem.rotationSamples << ", reachability filter "
                   << (problem.reachabilityFilter ? "on" : "off") << ", solved in " << seconds << " s\n\n";
         printSummary(std::cout, problem, solution);
+        if (o.pareto >= 0)
+            printPareto(problem, o);
 
         if (!o.planPath.empty())
             writePlanFile(solution.plan, o.planPath);

@@ -47,12 +47,16 @@ namespace needleplan
                 const double turn = chain.turnParams[k - 1];
                 if (turn > offset + 1e-12)
                     throw std::logic_error("Plan::fromChain: a turning point lies beyond where the needle can retract to");
-                retract(chain.arcs[std::size_t(current)].radius * std::max(0.0, offset - turn));
+                // An intermediate turn spins where the arc ends: nothing to retract.
+                const bool atIntermediateTurn = chain.targetOf(std::size_t(current)) < 0 && turn >= offset;
+                if (!atIntermediateTurn)
+                    retract(chain.arcs[std::size_t(current)].radius * std::max(0.0, offset - turn));
                 spin(chain.spins[k - 1]);
             }
-            const int target = chain.order[k] + 1;
+            const int target = chain.targetOf(k) + 1;  // 0: an intermediate turn, no target
             plan.steps.push_back({PlanStep::Action::Insert, arc.length(), target});
-            plan.order.push_back(target);
+            if (target > 0)
+                plan.order.push_back(target);
             plan.tissueDamage += arc.length();
             current = int(k);
             offset = arc.angle;

@@ -23,6 +23,8 @@ namespace needleplan
         constexpr std::size_t kMaxExhaustiveTargets = 8;
         /** Most targets branch and bound takes: it is exact, so its time grows exponentially. */
         constexpr std::size_t kMaxExactTargets = 10;
+        /** Most intermediate turns per target: each one multiplies the arcs tried by the waypoints. */
+        constexpr long long kMaxIntermediateTurns = 3;
         /** Widest beam accepted. */
         constexpr long long kMaxBeamWidth = 1000000;
         /** Most first arcs (orders x ports x rotations) one search may try: about a minute. */
@@ -558,7 +560,8 @@ namespace needleplan
 
             const Field search = root.at("search");
             search.object({"rotation_samples", "reachability_filter", "collision_tolerance", "tree_of_arcs", "refine",
-                           "order_search", "beam_width"});
+                           "order_search", "beam_width", "intermediate_turns", "intermediate_grid",
+                           "intermediate_rotations", "intermediate_depths"});
             p.rotationSamples = unsigned(search.at("rotation_samples").integer(1, kMaxRotationSamples));
             if (search.has("reachability_filter"))
                 p.reachabilityFilter = search.at("reachability_filter").boolean();
@@ -568,6 +571,20 @@ namespace needleplan
                 p.treeOfArcs = search.at("tree_of_arcs").boolean();
             if (search.has("order_search"))
                 p.orderSearch = readOrderSearch(search.at("order_search"), n);
+            if (search.has("intermediate_turns"))
+                p.intermediateTurns = unsigned(search.at("intermediate_turns").integer(0, kMaxIntermediateTurns));
+            if (search.has("intermediate_grid"))
+                p.intermediateGrid = unsigned(search.at("intermediate_grid").integer(1, 50));
+            if (search.has("intermediate_rotations"))
+                p.intermediateRotations = unsigned(search.at("intermediate_rotations").integer(1, 3600));
+            if (search.has("intermediate_depths"))
+            {
+                const Field depths = search.at("intermediate_depths");
+                p.intermediateDepths = depths.numbers(1, 16);
+                for (std::size_t i = 0; i < p.intermediateDepths.size(); ++i)
+                    if (!(p.intermediateDepths[i] > p.ports.z))
+                        depths.at(i).fail("must lie below the skin (z > ports.z = " + formatNumber(p.ports.z) + ")");
+            }
             if (search.has("beam_width"))
                 p.beamWidth = unsigned(search.at("beam_width").integer(1, kMaxBeamWidth));
             if (search.has("collision_tolerance"))
@@ -595,14 +612,30 @@ namespace needleplan
 
             // The first arcs tried: one set per order, or per (first, second) pair of targets.
             double orders = n > 1 ? double(n) * double(n - 1) : 1.0;
-            if (orderSearchFor(n, p.orderSearch) == OrderSearch::Exhaustive)
+            if (orderSearchFor(n, p.orderSearch, p.intermediateTurns) == OrderSearch::Exhaustive)
                 for (std::size_t i = 3; i <= n; ++i)
                     orders *= double(i);
             const double work = orders * double(p.ports.size()) * double(p.rotationSamples);
             if (work > kMaxFirstArcs)
                 search.at("rotation_samples")
-                    .fail("the search would try " + formatNumber(work) + " first arcs (target orders, or target pairs without the exhaustive search, x ports x rotations), "
-                          "more than the limit of " + formatNumber(kMaxFirstArcs) + "; reduce it, ports.grid or targets");
+                    .fail("the search would try " + formatNumber(work) + " first arcs (target orders, or target pairs "
+                          "without the exhaustive search, x ports x rotations), more than the limit of " +
+                          formatNumber(kMaxFirstArcs) + "; reduce it, ports.grid or targets");
+            if (p.intermediateTurns > 0)
+            {
+                // Each intermediate turn tries every waypoint of every plane.
+                const double planes = p.intermediateDepths.empty()
+                                          ? double(std::max<std::size_t>(1, p.spheres.size() + p.boxes.size() + p.meshes.size()))
+                                          : double(p.intermediateDepths.size());
+                const double waypoints = planes * double(p.intermediateGrid) * double(p.intermediateGrid);
+                const double legs = orders * double(p.ports.size()) * waypoints * double(p.intermediateRotations) *
+                                    std::pow(waypoints, double(p.intermediateTurns - 1));
+                if (legs > kMaxFirstArcs)
+                    search.at("intermediate_turns")
+                        .fail("the search would try about " + formatNumber(legs) + " arcs towards waypoints, more than "
+                              "the limit of " + formatNumber(kMaxFirstArcs) +
+                              "; reduce it, intermediate_grid, intermediate_rotations or ports.grid");
+            }
             return p;
         }
     }  // namespace

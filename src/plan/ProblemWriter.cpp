@@ -30,6 +30,14 @@ namespace needleplan
                 search["order_search"] = orderSearchName(*p.orderSearch);
             if (p.beamWidth != defaults.beamWidth)
                 search["beam_width"] = p.beamWidth;
+            if (p.intermediateTurns != defaults.intermediateTurns)
+                search["intermediate_turns"] = p.intermediateTurns;
+            if (p.intermediateGrid != defaults.intermediateGrid)
+                search["intermediate_grid"] = p.intermediateGrid;
+            if (p.intermediateRotations != defaults.intermediateRotations)
+                search["intermediate_rotations"] = p.intermediateRotations;
+            if (!p.intermediateDepths.empty())
+                search["intermediate_depths"] = p.intermediateDepths;
             if (p.collisionTolerance > 0.0)
                 search["collision_tolerance"] = p.collisionTolerance;
             return search;

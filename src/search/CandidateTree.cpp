@@ -32,6 +32,9 @@ namespace needleplan::detail
             return arc.angle > 0.0 && arc.angle < kPi;
         }
 
+        /** Shortest arc before an intermediate turn, radians. */
+        constexpr double kMinLegAngle = 1e-6;
+
         bool withinLength(double cost, const SearchLimits &limits)
         {
             return !limits.maxLength || cost <= *limits.maxLength;
@@ -55,7 +58,8 @@ namespace needleplan::detail
     {
         unsigned mask = 0;
         for (int n = node; n >= 0; n = (*this)[n].parent)
-            mask |= 1u << unsigned((*this)[n].target);
+            if ((*this)[n].target >= 0)
+                mask |= 1u << unsigned((*this)[n].target);
         return mask;
     }
 
@@ -63,7 +67,8 @@ namespace needleplan::detail
     {
         std::vector<int> order;
         for (int n = node; n >= 0; n = (*this)[n].parent)
-            order.push_back((*this)[n].target);
+            if ((*this)[n].target >= 0)
+                order.push_back((*this)[n].target);
         std::reverse(order.begin(), order.end());
         return order;
     }
@@ -80,6 +85,13 @@ namespace needleplan::detail
         chain.rotation = (*this)[path.front()].rotation;
         if (treeOfArcs)
             chain.parents.assign(path.size(), -1);
+        const bool intermediate = std::any_of(path.begin(), path.end(), [this](int n) { return (*this)[n].target < 0; });
+        if (intermediate)
+        {
+            chain.parents.assign(path.size(), -1);  // arcs after a turn start on the one before, not on the order's
+            for (int n : path)
+                chain.reaches.push_back((*this)[n].target);
+        }
         for (std::size_t k = 0; k < path.size(); ++k)
         {
             const Node &n = (*this)[path[k]];
@@ -88,7 +100,7 @@ namespace needleplan::detail
                 continue;
             chain.turnParams.push_back(n.turnParam);
             chain.spins.push_back(n.spin);
-            if (treeOfArcs)
+            if (treeOfArcs || intermediate)
                 chain.parents[k] = int(std::find(path.begin(), path.end(), n.branchFrom) - path.begin());
         }
         return chain;
@@ -100,29 +112,139 @@ namespace needleplan::detail
     {
     }
 
+    bool ChainGrowth::isAllowedFirstArc(const Arc &arc) const
+    {
+        const SearchLimits &limits = settings_.limits;
+        return entersTissue(arc) && withinArcLimits(arc, limits) &&
+               !(limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) && withinLength(arc.length(), limits);
+    }
+
     void ChainGrowth::addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
                                const std::vector<double> &rotations, std::vector<int> &added) const
     {
         const Eigen::Vector3d &target = targets_[std::size_t(first)];
         const FirstArcFamily family = second >= 0 ? FirstArcFamily(port, target, radius_, targets_[std::size_t(second)])
                                                   : FirstArcFamily(port, target, radius_);
-        if (!family.exists())
+        if (family.exists())
+            for (double alpha : rotations)
+            {
+                const Arc arc = family.arcAt(alpha);
+                if (!isAllowedFirstArc(arc))
+                    continue;
+                CandidateTree::Node root;
+                root.arc = arc;
+                root.target = first;
+                root.cost = arc.length();
+                root.rotation = alpha;
+                added.push_back(tree.add(root));
+            }
+        if (settings_.maxIntermediateTurns == 0)
             return;
-        const SearchLimits &limits = settings_.limits;
-        for (double alpha : rotations)
+        // Paths with intermediate turns start with an arc from the port aimed at a waypoint.
+        for (const Eigen::Vector3d &waypoint : settings_.waypoints)
         {
-            const Arc arc = family.arcAt(alpha);
-            if (!entersTissue(arc) || !withinArcLimits(arc, limits) ||
-                (limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) ||
-                !withinLength(arc.length(), limits))
+            const FirstArcFamily aimed(port, waypoint, radius_);
+            if (!aimed.exists())
                 continue;
-            CandidateTree::Node root;
-            root.arc = arc;
-            root.target = first;
-            root.cost = arc.length();
-            root.rotation = alpha;
-            added.push_back(tree.add(root));
+            for (unsigned k = 0; k < settings_.intermediateRotations; ++k)
+            {
+                const double alpha = rotationSample(k, settings_.intermediateRotations);
+                const Arc arc = aimed.arcAt(alpha);
+                if (!entersTissue(arc) || (settings_.limits.minEntryHeadingZ && arc.e2.z() < *settings_.limits.minEntryHeadingZ))
+                    continue;
+                Leg leg;
+                leg.arc = extendedLeg(arc);
+                leg.rotation = alpha;
+                std::vector<Leg> legs{leg};
+                addLegs(tree, -1, legs, first, settings_.maxIntermediateTurns - 1, added);
+            }
         }
+    }
+
+    Arc ChainGrowth::extendedLeg(Arc arc)
+    {
+        // A waypoint only aims the arc: the turn may come anywhere on its forward half circle.
+        arc.angle = kPi * (1.0 - 1e-9);
+        return arc;
+    }
+
+    void ChainGrowth::addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
+                              std::vector<int> &added) const
+    {
+        const Arc &last = legs.back().arc;
+        for (const TurningPoint &tp : findTurningPoints(last, targets_[std::size_t(target)]))
+            if (isUsableTurn(tp))
+                commitLegs(tree, node, legs, tp, target, added);
+        if (turnsLeft == 0)
+            return;
+        for (const Eigen::Vector3d &waypoint : settings_.waypoints)
+            for (const TurningPoint &tp : findTurningPoints(last, waypoint))
+            {
+                if (!isUsableTurn(tp))
+                    continue;
+                legs.back().end = tp.s;
+                Leg next;
+                next.arc = extendedLeg(tp.next);
+                next.turnParam = tp.s;
+                next.spin = tp.spin;
+                legs.push_back(next);
+                addLegs(tree, node, legs, target, turnsLeft - 1, added);
+                legs.pop_back();
+            }
+    }
+
+    bool ChainGrowth::isUsableTurn(const TurningPoint &tp) const
+    {
+        // A turn right at the leg's start would be two spins in one place: no intermediate turn.
+        return tp.residual <= 1e-10 * radius_ && tp.s > kMinLegAngle && allowedForwardAngle(tp.next);
+    }
+
+    void ChainGrowth::commitLegs(CandidateTree &tree, int node, const std::vector<Leg> &legs, const TurningPoint &last,
+                                 int target, std::vector<int> &added) const
+    {
+        const SearchLimits &limits = settings_.limits;
+        const std::size_t mark = tree.nodes.size();
+        int previous = node;
+        for (std::size_t i = 0; i < legs.size(); ++i)
+        {
+            const Leg &leg = legs[i];
+            CandidateTree::Node via;
+            via.arc = leg.arc;
+            via.arc.angle = i + 1 < legs.size() ? legs[i].end : last.s;
+            via.target = -1;
+            via.parent = previous;
+            via.branchFrom = i == 0 ? leg.branchFrom : previous;
+            via.turnParam = leg.turnParam;
+            via.spin = leg.spin;
+            via.cost = (previous >= 0 ? tree[previous].cost : 0.0) + via.arc.length();
+            via.rotation = previous >= 0 ? tree[previous].rotation : leg.rotation;
+            via.spins = previous < 0 ? 0 : tree[previous].spins + (i == 0 ? leg.spinsBack : 0) + 1;
+            via.pattern = false;
+            if (!withinArcLimits(via.arc, limits) || !withinLength(via.cost, limits) ||
+                (previous < 0 && !isAllowedFirstArc(via.arc)))
+            {
+                tree.nodes.resize(mark);
+                return;
+            }
+            previous = tree.add(via);
+        }
+        CandidateTree::Node child;
+        child.arc = last.next;
+        child.target = target;
+        child.parent = previous;
+        child.branchFrom = previous;
+        child.turnParam = last.s;
+        child.spin = last.spin;
+        child.cost = tree[previous].cost + last.next.length();
+        child.rotation = tree[previous].rotation;
+        child.spins = tree[previous].spins + 1;
+        child.pattern = false;
+        if (!withinArcLimits(child.arc, limits) || !withinLength(child.cost, limits))
+        {
+            tree.nodes.resize(mark);
+            return;
+        }
+        added.push_back(tree.add(child));
     }
 
     void ChainGrowth::addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const
@@ -160,12 +282,33 @@ namespace needleplan::detail
                     child.pattern = tree[node].pattern && on == node;
                     added.push_back(tree.add(child));
                 }
+            if (settings_.maxIntermediateTurns > 0)
+                addLegsFromChannel(tree, node, on, reachable, spinsBack, target, added);
             if (!settings_.treeOfArcs)
                 break;
             upTo = tree[on].turnParam;
             on = tree[on].branchFrom;
             ++spinsBack;
         }
+    }
+
+    void ChainGrowth::addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable,
+                                         unsigned spinsBack, int target, std::vector<int> &added) const
+    {
+        for (const Eigen::Vector3d &waypoint : settings_.waypoints)
+            for (const TurningPoint &tp : findTurningPoints(reachable, waypoint))
+            {
+                if (tp.residual > 1e-10 * radius_ || !allowedForwardAngle(tp.next))
+                    continue;
+                Leg leg;
+                leg.arc = extendedLeg(tp.next);
+                leg.branchFrom = on;
+                leg.turnParam = tp.s;
+                leg.spin = tp.spin;
+                leg.spinsBack = spinsBack;
+                std::vector<Leg> legs{leg};
+                addLegs(tree, node, legs, target, settings_.maxIntermediateTurns - 1, added);
+            }
     }
 
     bool ChainGrowth::isChainValid(CandidateTree &tree, int node) const

@@ -4,6 +4,7 @@
 // Internal to the search: the chains every order search builds, and the rules by which a chain
 // may grow. Not installed.
 
+#include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/plan/InsertionChain.h"
 #include "needleplan/search/ArcValidator.h"
 #include "needleplan/search/SearchSettings.h"
@@ -98,6 +99,30 @@ namespace needleplan::detail
         }
 
     private:
+        /** One arc of a path with intermediate turns, before it is cut where the next one starts. */
+        struct Leg
+        {
+            Arc arc;                // on its forward half circle
+            int branchFrom{-1};     // the first leg: the channel arc it starts on (-1 at the port)
+            double turnParam{0.0};  // where it starts on the arc before
+            double spin{0.0};       // the spin there
+            unsigned spinsBack{0};  // the first leg: spins back to reach its start
+            double rotation{0.0};   // a leg from the port: its rotation
+            double end{0.0};        // where the next leg starts on it
+        };
+        static Arc extendedLeg(Arc arc);
+        bool isAllowedFirstArc(const Arc &arc) const;
+        bool isUsableTurn(const TurningPoint &tp) const;
+        /** Paths to \e target that leave the channel at \e reachable towards a waypoint. */
+        void addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable, unsigned spinsBack,
+                                int target, std::vector<int> &added) const;
+        /** Ends the path of \e legs at \e target, or turns towards another waypoint. */
+        void addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
+                     std::vector<int> &added) const;
+        /** Adds the legs cut at their turns and the arc from the last one to \e target. */
+        void commitLegs(CandidateTree &tree, int node, const std::vector<Leg> &legs, const TurningPoint &last,
+                        int target, std::vector<int> &added) const;
+
         double radius_;
         const std::vector<Eigen::Vector3d> &targets_;
         const ArcValidator *validator_;

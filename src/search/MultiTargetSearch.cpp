@@ -175,7 +175,9 @@ namespace needleplan
         {
             SearchSettings pattern = settings_;
             pattern.treeOfArcs = false;
-            found.pattern = settings_.treeOfArcs ? beamChain(port, pattern) : found.best;
+            pattern.maxIntermediateTurns = 0;
+            const bool wider = settings_.treeOfArcs || settings_.maxIntermediateTurns > 0;
+            found.pattern = wider ? beamChain(port, pattern) : found.best;
         }
         return found;
     }
@@ -191,6 +193,8 @@ namespace needleplan
     {
         SearchSettings settings = settings_;
         settings.treeOfArcs = settings_.treeOfArcs && !withinPattern;
+        if (withinPattern)
+            settings.maxIntermediateTurns = 0;
         settings.alsoPattern = false;
         const detail::ChainGrowth growth(radius_, targets_, validator_, settings);
         return detail::improveOrder(growth, chain.port, rotations_, chain, kImprovementBudget);

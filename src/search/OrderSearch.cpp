@@ -120,7 +120,8 @@ namespace needleplan::detail
             return;
         best_ = incumbent->damage();
         found_.best = incumbent;
-        if (growth_.settings().treeOfArcs && !incumbent->isTree() && best_ < bestPattern_)
+        const bool pattern = !incumbent->isTree() && incumbent->intermediateTurns() == 0;
+        if (wantsPattern() && pattern && best_ < bestPattern_)
         {
             bestPattern_ = best_;
             found_.pattern = incumbent;
@@ -129,7 +130,8 @@ namespace needleplan::detail
 
     bool BranchAndBound::wantsPattern() const
     {
-        return growth_.settings().alsoPattern && growth_.settings().treeOfArcs;
+        const SearchSettings &settings = growth_.settings();
+        return settings.alsoPattern && (settings.treeOfArcs || settings.maxIntermediateTurns > 0);
     }
 
     bool BranchAndBound::prunable(int node, double key) const
@@ -159,8 +161,8 @@ namespace needleplan::detail
                 break;
             descend(root, 0);
         }
-        if (growth_.settings().alsoPattern && !growth_.settings().treeOfArcs)
-            found_.pattern = found_.best;
+        if (growth_.settings().alsoPattern && !wantsPattern())
+            found_.pattern = found_.best;  // every chain is one of the paper's pattern
         return found_;
     }
 

@@ -5,7 +5,9 @@
 #include "needleplan/validity/AnalyticArcValidator.h"
 #include "needleplan/validity/FclArcValidator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,6 +16,8 @@ namespace needleplan
     namespace
     {
         /** The first obstacle holding \e port (with the needle's radius), as "obstacles[k]"-like text. */
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
         std::string obstacleAt(const Problem &problem, const Eigen::Vector3d &port)
         {
             const double rho = 0.5 * problem.needleDiameter;
@@ -68,6 +72,17 @@ namespace needleplan
             return binding;
         }
 
+        /** Why the paper's pattern has no plan when the search found one of another kind. */
+        std::string noPatternReason(const SearchSettings &settings, const InsertionChain &best)
+        {
+            const std::string found = best.intermediateTurns() > 0 ? "a plan with intermediate turns" : "a tree of arcs";
+            return settings.orderSearch == OrderSearch::Beam
+                       ? "the beam search found no plan in the paper's pattern (single arcs, each from the one "
+                         "before); it found " + found + "."
+                       : "no plan in the paper's pattern (single arcs, each from the one before); " + found +
+                             " exists.";
+        }
+
         /** One sentence saying why no plan exists, as specific as the data allow. */
         std::string infeasibilityReason(const Problem &problem, unsigned threads)
         {
@@ -102,7 +117,7 @@ namespace needleplan
             for (const Eigen::Vector3d &target : problem.targets)
                 for (std::size_t p = 0; p < problem.ports.size(); ++p)
                     if ((target - problem.ports.port(p)).norm() <= 2.0 * problem.radius)
-                        return orderSearchFor(problem.targets.size(), problem.orderSearch) == OrderSearch::Beam
+                        return orderSearchFor(problem.targets.size(), problem.orderSearch, problem.intermediateTurns) == OrderSearch::Beam
                                    ? "the beam search (a heuristic: search.beam_width " +
                                          std::to_string(problem.beamWidth) +
                                          ") found no plan; a wider beam may find one, or none may exist."
@@ -125,11 +140,20 @@ namespace needleplan
             fail("needle.radius", "must be a finite number > 0");
         if (problem.targets.empty() || problem.targets.size() > MultiTargetSearch::kMaxTargets)
             fail("targets", "must hold 1 to " + std::to_string(MultiTargetSearch::kMaxTargets) + " targets");
-        if (orderSearchFor(problem.targets.size(), problem.orderSearch) == OrderSearch::Exhaustive &&
+        if (orderSearchFor(problem.targets.size(), problem.orderSearch, problem.intermediateTurns) == OrderSearch::Exhaustive &&
             problem.targets.size() > 8)
             fail("search.order_search", "the exhaustive search takes at most 8 targets");
         if (problem.beamWidth < 1)
             fail("search.beam_width", "must be >= 1");
+        if (problem.intermediateTurns > 3)
+            fail("search.intermediate_turns", "must be 0 to 3");
+        if (problem.intermediateGrid < 1)
+            fail("search.intermediate_grid", "must be >= 1");
+        if (problem.intermediateRotations < 1)
+            fail("search.intermediate_rotations", "must be >= 1");
+        for (std::size_t i = 0; i < problem.intermediateDepths.size(); ++i)
+            if (!std::isfinite(problem.intermediateDepths[i]) || !(problem.intermediateDepths[i] > problem.ports.z))
+                fail("search.intermediate_depths[" + std::to_string(i) + "]", "must be finite and below the skin");
         for (std::size_t i = 0; i < problem.targets.size(); ++i)
         {
             if (!problem.targets[i].allFinite())
@@ -183,14 +207,75 @@ namespace needleplan
         return std::make_shared<CombinedArcValidator>(std::vector<std::shared_ptr<const ArcValidator>>{exact, fcl});
     }
 
+    std::vector<Eigen::Vector3d> intermediateWaypoints(const Problem &problem)
+    {
+        std::vector<double> depths = problem.intermediateDepths;
+        if (depths.empty())
+        {
+            for (const Sphere &s : problem.spheres)
+                depths.push_back(s.center.z());
+            for (const AlignedBox &b : problem.boxes)
+                depths.push_back(0.5 * (b.min.z() + b.max.z()));
+            for (const MeshObstacle &m : problem.meshes)
+            {
+                double low = kInfinity, high = -kInfinity;
+                for (const Eigen::Vector3d &v : m.mesh.vertices)
+                {
+                    low = std::min(low, v.z());
+                    high = std::max(high, v.z());
+                }
+                depths.push_back(0.5 * (low + high));
+            }
+            std::sort(depths.begin(), depths.end());
+            depths.erase(std::unique(depths.begin(), depths.end()), depths.end());
+            if (depths.empty())
+            {
+                double shallowest = kInfinity;
+                for (const Eigen::Vector3d &t : problem.targets)
+                    shallowest = std::min(shallowest, t.z());
+                depths.push_back(0.5 * (problem.ports.z + shallowest));
+            }
+        }
+        // The rectangle of the ports and targets, grown by a quarter of its size.
+        Eigen::Vector2d low(problem.ports.xMin, problem.ports.yMin), high(problem.ports.xMax, problem.ports.yMax);
+        for (const Eigen::Vector3d &t : problem.targets)
+        {
+            low = low.cwiseMin(t.head<2>());
+            high = high.cwiseMax(t.head<2>());
+        }
+        const Eigen::Vector2d margin = 0.25 * (high - low);
+        low -= margin;
+        high += margin;
+        if (problem.tissue)
+        {
+            low = low.cwiseMax(problem.tissue->min.head<2>());
+            high = high.cwiseMin(problem.tissue->max.head<2>());
+        }
+        const PortGrid plane{low.x(), high.x(), low.y(), high.y(), 0.0, problem.intermediateGrid, problem.intermediateGrid};
+        std::vector<Eigen::Vector3d> waypoints;
+        for (double depth : depths)
+            for (std::size_t i = 0; i < plane.size(); ++i)
+            {
+                Eigen::Vector3d w = plane.port(i);
+                w.z() = depth;
+                if (obstacleAt(problem, w).empty())
+                    waypoints.push_back(w);
+            }
+        return waypoints;
+    }
+
     SearchSettings settingsFor(const Problem &problem, unsigned threads)
     {
         SearchSettings settings;
         settings.rotationSamples = problem.rotationSamples;
         settings.reachabilityFilter = problem.reachabilityFilter;
         settings.treeOfArcs = problem.treeOfArcs;
-        settings.orderSearch = orderSearchFor(problem.targets.size(), problem.orderSearch);
+        settings.orderSearch = orderSearchFor(problem.targets.size(), problem.orderSearch, problem.intermediateTurns);
         settings.beamWidth = problem.beamWidth;
+        settings.maxIntermediateTurns = problem.intermediateTurns;
+        settings.intermediateRotations = problem.intermediateRotations;
+        if (problem.intermediateTurns > 0)
+            settings.waypoints = intermediateWaypoints(problem);
         const ClinicalLimits &limits = problem.limits;
         if (limits.maxArcAngleDeg)
             settings.limits.maxArcAngle = *limits.maxArcAngleDeg * kPi / 180.0;
@@ -223,14 +308,10 @@ namespace needleplan
             const Refinement refined = refineChain(search, *solution.search.best, problem.ports);
             solution.plan = Plan::fromChain(refined.chain);
         }
-        if (problem.treeOfArcs && solution.plan.feasible)
+        if ((problem.treeOfArcs || problem.intermediateTurns > 0) && solution.plan.feasible)
             solution.patternPlan = solution.search.bestPattern
                                        ? Plan::fromChain(*solution.search.bestPattern)
-                                       : Plan::infeasible(settings.orderSearch == OrderSearch::Beam
-                                                              ? "the beam search found no plan in the paper's pattern "
-                                                                "(each arc from the one before); it found a tree of arcs."
-                                                              : "no plan in the paper's pattern (each arc from the one "
-                                                                "before); the tree of arcs has one.");
+                                       : Plan::infeasible(noPatternReason(settings, *solution.search.best));
         solution.flexibleBaseline = independentFlexibleInsertions(problem.radius, problem.targets, problem.ports,
                                                                   problem.rotationSamples, validator.get());
         solution.straightBaseline = independentStraightInsertions(problem.targets, problem.ports, validator.get());

@@ -203,6 +203,7 @@ TEST(OrderSearch, ProblemFilesChooseTheSearch)
     EXPECT_EQ(orderSearchFor(5), OrderSearch::Exhaustive);
     EXPECT_EQ(orderSearchFor(8), OrderSearch::BranchAndBound);
     EXPECT_EQ(orderSearchFor(9), OrderSearch::Beam);
+    EXPECT_EQ(orderSearchFor(3, std::nullopt, 1), OrderSearch::BranchAndBound);
     // A problem round-trips through the writer bit for bit.
     const Problem random = smallProblem(5, 3, 9);
     EXPECT_EQ(problemToJson(parseProblem(problemToJson(random), "again")), problemToJson(random));

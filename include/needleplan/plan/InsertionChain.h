@@ -8,7 +8,7 @@
 namespace needleplan
 {
     /** \brief An insertion as geometry, a tree of arcs: arc k reaches the k-th target of the
-        order; arc k+1 starts at a turning point on an arc already inserted, after a spin.
+        order (or, with intermediate turns, the target targetOf(k)); arc k+1 starts at a turning point on an arc already inserted, after a spin.
 
         arcs[0] starts at the port. arcs[k+1] starts at arcs[j].pointAt(turnParams[k]), with the
         heading there and the bevel turned by spins[k], where j = parent(k + 1). In the paper's
@@ -34,6 +34,23 @@ namespace needleplan
             paper's pattern, where it is k - 1. */
         std::vector<int> parents;
 
+        /** \brief reaches[k]: the target (index from 0) arc k ends on, or -1 for an arc that ends
+            at an intermediate turn (the next arc starts at its end, after a spin, without a
+            retraction); empty when every arc reaches a target, arcs[k] reaching order[k]. */
+        std::vector<int> reaches;
+        /** \brief The target arc \e k ends on, or -1 at an intermediate turn. */
+        int targetOf(std::size_t k) const
+        {
+            return reaches.empty() ? order[k] : reaches[k];
+        }
+        /** \brief Number of intermediate turns: arcs that end on no target. */
+        std::size_t intermediateTurns() const
+        {
+            std::size_t count = 0;
+            for (int target : reaches)
+                count += target < 0 ? 1 : 0;
+            return count;
+        }
         /** \brief The arc that arc \e k (>= 1) starts on. */
         int parent(std::size_t k) const
         {

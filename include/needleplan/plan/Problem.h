@@ -45,6 +45,15 @@ namespace needleplan
         std::optional<OrderSearch> orderSearch;
         /** \brief Partial chains the beam search keeps per depth. */
         unsigned beamWidth{1024};
+        /** \brief Intermediate turns allowed per target (0: single arcs, the paper's plan). */
+        unsigned intermediateTurns{0};
+        /** \brief Waypoints per side of each waypoint plane (intermediateWaypoints in ProblemSolver.h). */
+        unsigned intermediateGrid{7};
+        /** \brief First arcs per port and waypoint before an intermediate turn. */
+        unsigned intermediateRotations{24};
+        /** \brief Depths (z) of the waypoint planes; empty: automatic (each obstacle's centre, as
+            the paper's plane, or half way to the shallowest target without obstacles). */
+        std::vector<double> intermediateDepths;
         /** \brief Optional tissue box the whole path must stay inside. */
         std::optional<AlignedBox> tissue;
         /** \brief Spherical obstacles. */

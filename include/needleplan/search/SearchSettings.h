@@ -1,9 +1,12 @@
 #ifndef NEEDLEPLAN_SEARCH_SEARCH_SETTINGS_H
 #define NEEDLEPLAN_SEARCH_SEARCH_SETTINGS_H
 
+#include <Eigen/Core>
+
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace needleplan
 {
@@ -38,12 +41,17 @@ namespace needleplan
 
     /** \brief The order search for \e targets targets: \e requested if set, else automatic:
         exhaustive up to 5 targets (it also gives one damage map per order and is the fastest
-        there), branch and bound up to 8, the beam search beyond. */
-    inline OrderSearch orderSearchFor(std::size_t targets, std::optional<OrderSearch> requested = std::nullopt)
+        there) unless intermediate turns are allowed, branch and bound up to 8, the beam search
+        beyond. With intermediate turns each target has hundreds of ways in, and only branch and
+        bound's pruning keeps that tractable. */
+    inline OrderSearch orderSearchFor(std::size_t targets, std::optional<OrderSearch> requested = std::nullopt,
+                                      unsigned intermediateTurns = 0)
     {
         if (requested)
             return *requested;
-        return targets <= 5 ? OrderSearch::Exhaustive : targets <= 8 ? OrderSearch::BranchAndBound : OrderSearch::Beam;
+        if (targets <= 5 && intermediateTurns == 0)
+            return OrderSearch::Exhaustive;
+        return targets <= 8 ? OrderSearch::BranchAndBound : OrderSearch::Beam;
     }
 
     /** \brief "exhaustive", "branch_and_bound" or "beam", as in problem files. */
@@ -78,6 +86,16 @@ namespace needleplan
         OrderSearch orderSearch{OrderSearch::Exhaustive};
         /** \brief Partial chains the beam search keeps per depth (also the seed of branch and bound). */
         unsigned beamWidth{1024};
+        /** \brief Intermediate turns allowed per target (0: the paper's single arcs): a target may
+            be reached by up to this many more arcs, each joined to the next by a spin where it
+            ends, without retraction (the paper's section 5.3). */
+        unsigned maxIntermediateTurns{0};
+        /** \brief The points that aim the arcs before an intermediate turn: each such arc is one
+            that would reach a waypoint (from a turning point on the channel, or from the port);
+            it is cut where one spin and one arc reach the target (or the next waypoint). */
+        std::vector<Eigen::Vector3d> waypoints;
+        /** \brief First arcs per port and waypoint before an intermediate turn, at 2 pi k / N. */
+        unsigned intermediateRotations{24};
         /** \brief Clinical limits on every chain. */
         SearchLimits limits;
         /** \brief Worker threads for the port map; 0 means one per hardware thread. */
