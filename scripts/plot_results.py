@@ -290,8 +290,9 @@ def draw_plan(ax, plan):
     arcs, turns = replay(plan)
     colours = plt.get_cmap("tab10").colors
     for i, (arc, target) in enumerate(zip(arcs, insert_targets(plan))):
+        goal = f"to P{target}" if target else "to a turn"
         ax.plot(*arc.T, color=colours[i % len(colours)], linewidth=2.2,
-                label=f"insertion {i + 1} (to P{target})")
+                label=f"insertion {i + 1} ({goal})")
     port = plan["port"]
     ax.scatter(*port, marker="x", color="black", s=70, depthshade=False, label="port")
     if turns:
@@ -301,7 +302,7 @@ def draw_plan(ax, plan):
 
 
 def insert_targets(plan):
-    return [s.get("reaches_target", "?") for s in plan["steps"] if s["action"] == "insert"]
+    return [s.get("reaches_target") for s in plan["steps"] if s["action"] == "insert"]
 
 
 def set_equal_aspect(ax, points):

@@ -104,7 +104,15 @@ namespace needleplan
     std::optional<InsertionChain> MultiTargetSearch::bestChainAt(const Eigen::Vector3d &port,
                                                                  const std::vector<int> &order, double rotation) const
     {
-        return bestChainsOver(port, order, {rotation}).best;
+        if (settings_.orderSearch == OrderSearch::Exhaustive)
+            return bestChainsOver(port, order, {rotation}).best;
+        // Many targets: enumerating every chain of one order grows like n!, pruning does not.
+        SearchSettings settings = settings_;
+        settings.alsoPattern = false;
+        const detail::ChainGrowth growth(radius_, targets_, validator_, settings);
+        const std::vector<double> rotations{rotation};
+        detail::BranchAndBound search(growth, port, rotations);
+        return search.solve(&order).best;
     }
 
     BestChains MultiTargetSearch::bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,

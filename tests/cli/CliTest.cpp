@@ -487,6 +487,24 @@ namespace
                  .set("search", R"({"rotation_samples": 12, "order_search": "branch_and_bound"})"),
              "field 'search.order_search'"},
             {"SeventeenTargets", with("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30], [0.65, 0.64, 1.33], [0.70, 0.68, 1.36], [0.75, 0.72, 1.39], [0.80, 0.76, 1.42], [0.85, 0.80, 1.45], [0.90, 0.84, 1.48]])"), "field 'targets'"},
+            {"IntermediateTurnsTooMany", with("search", R"({"rotation_samples": 12, "intermediate_turns": 4})"),
+             "field 'search.intermediate_turns'"},
+            {"IntermediateTurnsNegative", with("search", R"({"rotation_samples": 12, "intermediate_turns": -1})"),
+             "field 'search.intermediate_turns'"},
+            {"IntermediateTurnsString", with("search", R"({"rotation_samples": 12, "intermediate_turns": "one"})"),
+             "field 'search.intermediate_turns'"},
+            {"IntermediateGridZero", with("search", R"({"rotation_samples": 12, "intermediate_grid": 0})"),
+             "field 'search.intermediate_grid'"},
+            {"IntermediateRotationsZero", with("search", R"({"rotation_samples": 12, "intermediate_rotations": 0})"),
+             "field 'search.intermediate_rotations'"},
+            {"IntermediateDepthAboveTheSkin",
+             with("search", R"({"rotation_samples": 12, "intermediate_depths": [0.5, -0.5]})"),
+             "field 'search.intermediate_depths[1]'"},
+            {"IntermediateDepthsEmpty", with("search", R"({"rotation_samples": 12, "intermediate_depths": []})"),
+             "field 'search.intermediate_depths'"},
+            {"IntermediateTurnsTooMuchWork",
+             with("search", R"({"rotation_samples": 12, "intermediate_turns": 3, "intermediate_grid": 50})"),
+             "field 'search.intermediate_turns'"},
             {"BeamWidthZero", with("search", R"({"rotation_samples": 12, "beam_width": 0})"),
              "field 'search.beam_width'"},
             {"BeamWidthFloat", with("search", R"({"rotation_samples": 12, "beam_width": 2.5})"),
@@ -645,7 +663,9 @@ namespace
                           UsageCase{"MissingProblemPath", {"plan"}, "problem file"},
                           UsageCase{"NonexistentProblemFile", {"plan", "{missing}"}, "{missing}"},
                           UsageCase{"NegativeThreads", {"plan", "{problem}", "--threads", "-1"}, "--threads"},
-                          UsageCase{"NonNumericThreads", {"plan", "{problem}", "--threads", "abc"}, "--threads"}),
+                          UsageCase{"NonNumericThreads", {"plan", "{problem}", "--threads", "abc"}, "--threads"},
+                          UsageCase{"ParetoTooHigh", {"plan", "{problem}", "--pareto", "4"}, "--pareto"},
+                          UsageCase{"ParetoNotANumber", {"plan", "{problem}", "--pareto", "all"}, "pareto"}),
         [](const ::testing::TestParamInfo<UsageCase> &info) { return info.param.name; });
 
     // ---------------------------------------------------------------------------------------
@@ -833,6 +853,31 @@ namespace
         std::sort(order.begin(), order.end());
         EXPECT_EQ(order, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
         EXPECT_EQ((*plan)["punctures"], 1);
+    }
+
+    TEST(CliPlan, TheRingOfSpheresNeedsAnIntermediateTurnAndTheParetoTableSaysSo)
+    {
+        const fs::path problem = fs::path(NEEDLEPLAN_SOURCE_DIR) / "examples" / "ring_of_spheres.json";
+        const SolvedFiles s = solve(problem, {"--quiet", "--pareto", "1"});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        EXPECT_NE(s.run.out.find("(to a turn)"), std::string::npos) << s.run.out;
+        const std::size_t table = s.run.out.find("Intermediate turns against tissue damage");
+        ASSERT_NE(table, std::string::npos) << s.run.out;
+        std::istringstream rows(s.run.out.substr(table));
+        std::string line, zero, one;
+        while (std::getline(rows, line))
+        {
+            if (line.rfind("  0 ", 0) == 0)
+                zero = line;
+            if (line.rfind("  1 ", 0) == 0)
+                one = line;
+        }
+        EXPECT_NE(zero.find("no plan"), std::string::npos) << s.run.out;
+        EXPECT_EQ(one.find("no plan"), std::string::npos) << s.run.out;
+        EXPECT_FALSE(hasNonFinite(s.run.out));
+        const replay::Report report =
+            replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+        EXPECT_TRUE(report.ok) << report.summary();
     }
 
     TEST(CliPlan, ThreadCountDoesNotChangeTheFiles)

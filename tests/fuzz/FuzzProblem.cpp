@@ -47,6 +47,11 @@ namespace
         problem.rotationSamples = std::min(problem.rotationSamples, 12u);
         problem.spheres.resize(std::min<std::size_t>(problem.spheres.size(), 8));
         problem.boxes.resize(std::min<std::size_t>(problem.boxes.size(), 8));
+        problem.intermediateTurns = std::min(problem.intermediateTurns, 1u);
+        problem.intermediateGrid = std::min(problem.intermediateGrid, 3u);
+        problem.intermediateRotations = std::min(problem.intermediateRotations, 4u);
+        problem.intermediateDepths.resize(std::min<std::size_t>(problem.intermediateDepths.size(), 2));
+        problem.beamWidth = std::min(problem.beamWidth, 64u);
     }
 }  // namespace
 
