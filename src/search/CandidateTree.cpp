@@ -171,7 +171,7 @@ namespace needleplan::detail
     void ChainGrowth::addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
                               std::vector<int> &added) const
     {
-        const Arc &last = legs.back().arc;
+        const Arc last = legs.back().arc;  // a copy: legs grows below
         for (const TurningPoint &tp : findTurningPoints(last, targets_[std::size_t(target)]))
             if (isUsableTurn(tp))
                 commitLegs(tree, node, legs, tp, target, added);
