@@ -77,6 +77,7 @@ add_library(needleplan_ompl
   planners/src/MultiTargetGoal.cpp
   planners/src/SpaceInformationArcValidator.cpp
   planners/src/MultiTargetInsertionPlanner.cpp
+  planners/src/SequentialTargetsPlanner.cpp
   planners/src/ProblemSetup.cpp
   validity/src/EnvironmentValidityChecker.cpp
   validity/src/ArcMotionValidator.cpp

@@ -63,3 +63,22 @@ target_compile_definitions(test_consumer PRIVATE ${NEEDLEPLAN_TEST_DEFINITIONS}
   NEEDLEPLAN_CONSUMER_PLAN="${CMAKE_CURRENT_BINARY_DIR}/consumer/plan.json")
 add_test(NAME ompl_consumer_plan_replays COMMAND test_consumer)
 set_tests_properties(ompl_consumer_plan_replays PROPERTIES FIXTURES_REQUIRED consumer_plan)
+
+# The benchmark pipeline's smoke run: config -> OMPL logs -> Planner Arena database -> plots and
+# summary (scripts/benchmark.sh), then a test that checks the files and replays every answer.
+# OMPL's Benchmark keeps a few allocations to exit, so leak checks are off for the run alone.
+if(TARGET planner_arena_benchmark)
+  add_test(NAME benchmark_smoke_run
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONNOUSERSITE=1 ASAN_OPTIONS=detect_leaks=0
+      NEEDLEPLAN_RUNNER=$<TARGET_FILE:planner_arena_benchmark>
+      /bin/bash ${PROJECT_SOURCE_DIR}/scripts/benchmark.sh ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/smoke.json
+      ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke)
+  set_tests_properties(benchmark_smoke_run PROPERTIES FIXTURES_SETUP benchmark_smoke TIMEOUT 300)
+  add_executable(test_benchmark benchmark/BenchmarkSmokeTest.cpp)
+  target_link_libraries(test_benchmark PRIVATE needleplan_replay GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_benchmark PRIVATE ${NEEDLEPLAN_TEST_DEFINITIONS})
+  add_dependencies(test_benchmark planner_arena_benchmark)
+  gtest_discover_tests(test_benchmark DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED benchmark_smoke
+    ENVIRONMENT NEEDLEPLAN_SMOKE_OUT=${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke)
+endif()

@@ -1,0 +1,327 @@
+// The benchmark runner, in the spirit of OMPL.app's ompl_benchmark: one config names the
+// problems, the planners, the time limit, the run count and the seed; for every problem it runs
+// ompl::tools::Benchmark (geometric: every planner answers with tip states) and writes an OMPL benchmark log
+// (logs/PROBLEM.log) that ompl_benchmark_statistics turns into a Planner Arena database.
+// Every run adds the properties "tissue damage REAL", "targets reached INTEGER", "punctures
+// INTEGER", "turns INTEGER" and "max target error REAL"; anytime planners report their best
+// damage over time as progress. Each run's answer is written to plans/PROBLEM/PLANNER-RUN.json
+// (a FORMATS.md plan for needleplan, the tip states of every branch for the baselines) so
+// that it can be replayed, and baselines.json holds the one-puncture-per-target baselines.
+//
+// Planners: "needleplan" (MultiTargetInsertionPlanner) and, as SequentialTargetsPlanner
+// baselines, the stock control planners "RRT", "SST", "KPIECE1", "EST", "PDST" and "RRT
+// (arc steering)", OMPL's geometric RRT on NeedleStateSpace with the ArcMotionValidator.
+//
+// Usage: planner_arena_benchmark CONFIG.json OUT_DIR
+#include "needleplan/plan/PlanWriter.h"
+#include "needleplan/plan/ProblemReader.h"
+#include "needleplan/planners/MultiTargetGoal.h"
+#include "needleplan/planners/MultiTargetInsertionPlanner.h"
+#include "needleplan/planners/ProblemSetup.h"
+#include "needleplan/planners/SequentialTargetsPlanner.h"
+#include "needleplan/search/IndependentInsertions.h"
+#include "needleplan/solver/ProblemSolver.h"
+#include "needleplan/statespaces/NeedleControlSpace.h"
+#include "needleplan/statespaces/NeedleStatePropagator.h"
+#include "needleplan/validity/ArcMotionValidator.h"
+#include "needleplan/validity/EnvironmentValidityChecker.h"
+#include "needleplan/validity/ObstacleEnvironment.h"
+
+#include <nlohmann/json.hpp>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/control/planners/est/EST.h>
+#include <ompl/control/planners/kpiece/KPIECE1.h>
+#include <ompl/control/planners/pdst/PDST.h>
+#include <ompl/control/planners/rrt/RRT.h>
+#include <ompl/control/planners/sst/SST.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+using namespace needleplan;
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+namespace og = ompl::geometric;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace
+{
+    struct Config
+    {
+        std::vector<fs::path> problems;
+        std::vector<std::string> planners;
+        double timeLimit{10.0};
+        unsigned runs{10};
+        std::uint32_t seed{1};
+        double targetTolerance{0.05};  // how near a baseline's tip must come to a target
+        unsigned startPorts{5};        // baselines start from startPorts x startPorts ports of the region
+    };
+
+    Config readConfig(const fs::path &file)
+    {
+        std::ifstream in(file);
+        if (!in)
+            throw std::runtime_error(file.string() + ": cannot open");
+        const json doc = json::parse(in);
+        for (const auto &[key, value] : doc.items())
+            if (key != "problems" && key != "planners" && key != "time_limit" && key != "runs" && key != "seed" &&
+                key != "target_tolerance" && key != "start_ports")
+                throw std::runtime_error(file.string() + ": unknown field '" + key + "'");
+        Config c;
+        for (const std::string p : doc.at("problems"))
+            c.problems.push_back(fs::absolute(file.parent_path() / p).lexically_normal());
+        c.planners = doc.at("planners").get<std::vector<std::string>>();
+        c.timeLimit = doc.value("time_limit", c.timeLimit);
+        c.runs = doc.value("runs", c.runs);
+        c.seed = doc.value("seed", c.seed);
+        c.targetTolerance = doc.value("target_tolerance", c.targetTolerance);
+        c.startPorts = doc.value("start_ports", c.startPorts);
+        if (c.problems.empty() || c.planners.empty() || !(c.timeLimit > 0.0) || c.runs < 1 || c.startPorts < 1 ||
+            !(c.targetTolerance > 0.0))
+            throw std::runtime_error(file.string() + ": needs problems, planners, time_limit > 0, runs >= 1, "
+                                                     "start_ports >= 1 and target_tolerance > 0");
+        return c;
+    }
+
+    std::string fullPrecision(double value)
+    {
+        std::ostringstream out;
+        out << std::setprecision(17) << value;
+        return out.str();
+    }
+
+    /** The checks every planner shares: FCL validity of tip states and exact arc checks. */
+    void setValidity(const ob::SpaceInformationPtr &si, const Problem &problem)
+    {
+        std::vector<TriangleMesh> meshes;
+        for (const MeshObstacle &m : problem.meshes)
+            meshes.push_back(m.mesh);
+        auto environment = std::make_shared<ObstacleEnvironment>(problem.spheres, problem.boxes, std::move(meshes));
+        si->setStateValidityChecker(
+            std::make_shared<EnvironmentValidityChecker>(si, environment, 0.5 * problem.needleDiameter, problem.ports.z));
+        si->setStateValidityCheckingResolution(0.005);
+        si->setMotionValidator(std::make_shared<ArcMotionValidator>(si, makeArcValidator(problem)));
+    }
+
+    /** The geometric set-up the benchmark runs on (needleplan and the arc-steering RRT). */
+    std::unique_ptr<og::SimpleSetup> makeSetup(const std::shared_ptr<NeedleStateSpace> &space, const Problem &problem)
+    {
+        auto setup = std::make_unique<og::SimpleSetup>(space);
+        setValidity(setup->getSpaceInformation(), problem);
+        return setup;
+    }
+
+    /** The needle's control formulation over the same state space, for the control baselines. */
+    oc::SpaceInformationPtr makeControlSi(const std::shared_ptr<NeedleStateSpace> &space, const Problem &problem)
+    {
+        auto controls = std::make_shared<NeedleControlSpace>(space, 1.0, M_PI);
+        auto si = std::make_shared<oc::SpaceInformation>(space, controls);
+        si->setStatePropagator(std::make_shared<NeedleStatePropagator>(si));
+        si->setPropagationStepSize(0.02);
+        si->setMinMaxControlDuration(1, 25);
+        setValidity(si, problem);
+        si->setup();
+        return si;
+    }
+
+    /** Baselines start from a coarse grid of the port region, heading along the skin normal. */
+    void addStartPorts(const Problem &problem, og::SimpleSetup &setup, unsigned perSide)
+    {
+        PortGrid grid = problem.ports;
+        grid.nx = std::min<std::size_t>(grid.nx, perSide);
+        grid.ny = std::min<std::size_t>(grid.ny, perSide);
+        for (std::size_t i = 0; i < grid.size(); ++i)
+        {
+            ob::ScopedState<> start(setup.getStateSpace());
+            NeedleStateSpace::setTipFrame(start.get(), TipFrame(grid.port(i), Eigen::Vector3d::UnitZ(),
+                                                                Eigen::Vector3d::UnitX()));
+            if (setup.getSpaceInformation()->isValid(start.get()))
+                setup.addStartState(start);
+        }
+    }
+
+    ob::PlannerPtr makeBaseline(const ob::SpaceInformationPtr &si, const oc::SpaceInformationPtr &controlSi,
+                                const std::string &name, double stageTime)
+    {
+        SequentialTargetsPlanner::InnerAllocator inner;
+        if (name == "RRT")
+            inner = [controlSi](const ob::SpaceInformationPtr &) { return std::make_shared<oc::RRT>(controlSi); };
+        else if (name == "SST")
+            inner = [controlSi](const ob::SpaceInformationPtr &) { return std::make_shared<oc::SST>(controlSi); };
+        else if (name == "KPIECE1")
+            inner = [controlSi](const ob::SpaceInformationPtr &) { return std::make_shared<oc::KPIECE1>(controlSi); };
+        else if (name == "EST")
+            inner = [controlSi](const ob::SpaceInformationPtr &) { return std::make_shared<oc::EST>(controlSi); };
+        else if (name == "PDST")
+            inner = [controlSi](const ob::SpaceInformationPtr &) { return std::make_shared<oc::PDST>(controlSi); };
+        else if (name == "RRT (arc steering)")
+            inner = [](const ob::SpaceInformationPtr &s) {
+                auto rrt = std::make_shared<og::RRT>(s);
+                rrt->setRange(0.4);
+                rrt->setGoalBias(0.1);
+                return rrt;
+            };
+        else
+            throw std::runtime_error("unknown planner '" + name + "'");
+        auto planner = std::make_shared<SequentialTargetsPlanner>(si, inner, "sequential " + name);
+        // SST refines until its time is up, so it gets a share per target; the others stop at
+        // their first solution and may use the time left.
+        planner->setStageTime(name == "SST" ? stageTime : 0.0);
+        return planner;
+    }
+
+    /** The largest target miss of \e plan, replayed with the library's tip kinematics. */
+    double maxTargetError(const Plan &plan, const Problem &problem)
+    {
+        TipFrame tip(plan.port, plan.insertionDirection, plan.bevelDirection);
+        double worst = 0.0;
+        for (const PlanStep &step : plan.steps)
+            switch (step.action)
+            {
+                case PlanStep::Action::Insert:
+                    tip.insert(step.value, problem.radius);
+                    if (step.reachesTarget > 0)
+                        worst = std::max(worst,
+                                         (tip.position() - problem.targets[std::size_t(step.reachesTarget - 1)]).norm());
+                    break;
+                case PlanStep::Action::Retract:
+                    tip.retract(step.value, problem.radius);
+                    break;
+                case PlanStep::Action::Spin:
+                    tip.spin(step.value);
+                    break;
+            }
+        return worst;
+    }
+
+    json statesJson(const og::PathGeometric &path)
+    {
+        json states = json::array();
+        for (unsigned i = 0; i < path.getStateCount(); ++i)
+        {
+            const TipFrame f = NeedleStateSpace::getTipFrame(path.getState(i));
+            states.push_back({{"p", {f.position().x(), f.position().y(), f.position().z()}},
+                              {"t", {f.heading().x(), f.heading().y(), f.heading().z()}},
+                              {"b", {f.bevel().x(), f.bevel().y(), f.bevel().z()}}});
+        }
+        return states;
+    }
+
+    void record(const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run, const Problem &problem,
+                const fs::path &planDir, std::map<std::string, int> &runNumbers)
+    {
+        const int number = runNumbers[planner->getName()]++;
+        std::string file = planner->getName() + "-" + std::to_string(number) + ".json";
+        for (char &c : file)
+            if (c == ' ' || c == '(' || c == ')')
+                c = '_';
+        run["punctures INTEGER"] = "1";
+        // OMPL's "correct solution" checks each pair of path states as a forward motion, which a
+        // retraction is not: it is replaced by whether every target was reached.
+        if (const auto *ours = dynamic_cast<const MultiTargetInsertionPlanner *>(planner.get()))
+        {
+            const Plan &plan = ours->getPlan();
+            run["tissue damage REAL"] = plan.feasible ? fullPrecision(plan.tissueDamage) : "";
+            run["targets reached INTEGER"] = std::to_string(plan.feasible ? plan.order.size() : 0);
+            run["turns INTEGER"] = std::to_string(plan.turns);
+            run["max target error REAL"] = plan.feasible ? fullPrecision(maxTargetError(plan, problem)) : "";
+            run["correct solution BOOLEAN"] = run["correct solution strict BOOLEAN"] = plan.feasible ? "1" : "0";
+            std::ofstream(planDir / file) << planToJson(plan);
+            return;
+        }
+        const auto &baseline = dynamic_cast<const SequentialTargetsPlanner &>(*planner);
+        const bool all = baseline.getTargetsReached() == problem.targets.size();
+        run["tissue damage REAL"] = all ? fullPrecision(baseline.getTissueDamage()) : "";
+        run["targets reached INTEGER"] = std::to_string(baseline.getTargetsReached());
+        run["turns INTEGER"] = std::to_string(baseline.getTurns());
+        run["max target error REAL"] = baseline.getTargetsReached() > 0 ? fullPrecision(baseline.getMaxTargetError()) : "";
+        run["correct solution BOOLEAN"] = run["correct solution strict BOOLEAN"] = all ? "1" : "0";
+        json doc;
+        doc["planner"] = planner->getName();
+        doc["tissue_damage"] = baseline.getTissueDamage();
+        doc["branches"] = json::array();
+        for (std::size_t b = 0; b < baseline.getBranches().size(); ++b)
+            doc["branches"].push_back({{"reaches_target", baseline.getBranchTargets()[b] + 1},
+                                       {"states", statesJson(baseline.getBranches()[b])}});
+        std::ofstream(planDir / file) << doc.dump(1);
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    if (argc != 3)
+    {
+        std::cerr << "usage: planner_arena_benchmark CONFIG.json OUT_DIR\n";
+        return 1;
+    }
+    try
+    {
+        const Config config = readConfig(argv[1]);
+        ompl::RNG::setSeed(config.seed);  // before any planner exists: every run draws from it
+        const fs::path out = argv[2];
+        fs::create_directories(out / "logs");
+        json baselines = json::object();
+        for (const fs::path &problemFile : config.problems)
+        {
+            const Problem problem = readProblemFile(problemFile.string());
+            const std::string name = problemFile.stem().string();
+            const fs::path planDir = out / "plans" / name;
+            fs::create_directories(planDir);
+            const std::shared_ptr<NeedleStateSpace> space = makeNeedleStateSpace(problem);
+            const std::unique_ptr<og::SimpleSetup> setup = makeSetup(space, problem);
+            const oc::SpaceInformationPtr controlSi = makeControlSi(space, problem);
+            addStartPorts(problem, *setup, config.startPorts);
+            setup->setGoal(std::make_shared<MultiTargetGoal>(setup->getSpaceInformation(), problem.targets,
+                                                             config.targetTolerance));
+            ompl::tools::Benchmark benchmark(*setup, name);
+            const double stageTime = config.timeLimit / double(problem.targets.size());
+            for (const std::string &planner : config.planners)
+            {
+                if (planner == "needleplan")
+                    benchmark.addPlannerAllocator([&problem, &setup](const ob::SpaceInformationPtr &si) {
+                        auto ours = std::make_shared<MultiTargetInsertionPlanner>(si);
+                        ob::ProblemDefinition scratch(si);  // applyProblem's goal: the benchmark's is kept
+                        applyProblem(problem, scratch, *ours);
+                        ours->setThreads(1);
+                        (void)setup;
+                        return ob::PlannerPtr(ours);
+                    });
+                else
+                    benchmark.addPlanner(makeBaseline(setup->getSpaceInformation(), controlSi, planner, stageTime));
+            }
+            std::map<std::string, int> runNumbers;
+            benchmark.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
+                record(planner, run, problem, planDir, runNumbers);
+            });
+            ompl::tools::Benchmark::Request request(config.timeLimit, 8192.0, config.runs, 0.05, false, false, false);
+            benchmark.benchmark(request);
+            benchmark.saveResultsToFile((out / "logs" / (name + ".log")).string().c_str());
+
+            const std::shared_ptr<const ArcValidator> validator = makeArcValidator(problem);
+            const IndependentInsertions flexible = independentFlexibleInsertions(
+                problem.radius, problem.targets, problem.ports, problem.rotationSamples, validator.get());
+            const IndependentInsertions straight =
+                independentStraightInsertions(problem.targets, problem.ports, validator.get());
+            baselines[name] = {{"targets", problem.targets.size()},
+                               {"independent_flexible", flexible.feasible() ? json(flexible.total()) : json(nullptr)},
+                               {"independent_straight", straight.feasible() ? json(straight.total()) : json(nullptr)}};
+        }
+        std::ofstream(out / "baselines.json") << baselines.dump(2);
+        return 0;
+    }
+    catch (const std::exception &e)
+    {
+        std::cerr << "planner_arena_benchmark: " << e.what() << "\n";
+        return 1;
+    }
+}
