@@ -15,31 +15,30 @@ namespace needleplan
             return ordered_json::array({p.x(), p.y(), p.z()});
         }
 
+        /** Writes \e value under \e key unless it is the default. */
+        template <class T>
+        void putUnlessDefault(ordered_json &out, const char *key, const T &value, const T &standard)
+        {
+            if (value != standard)
+                out[key] = value;
+        }
+
         ordered_json searchSection(const Problem &p)
         {
-            const Problem defaults;
+            const Problem d;
             ordered_json search;
             search["rotation_samples"] = p.rotationSamples;
-            if (p.reachabilityFilter != defaults.reachabilityFilter)
-                search["reachability_filter"] = p.reachabilityFilter;
-            if (p.treeOfArcs != defaults.treeOfArcs)
-                search["tree_of_arcs"] = p.treeOfArcs;
-            if (p.refine != defaults.refine)
-                search["refine"] = p.refine;
+            putUnlessDefault(search, "reachability_filter", p.reachabilityFilter, d.reachabilityFilter);
+            putUnlessDefault(search, "tree_of_arcs", p.treeOfArcs, d.treeOfArcs);
+            putUnlessDefault(search, "refine", p.refine, d.refine);
             if (p.orderSearch)
                 search["order_search"] = orderSearchName(*p.orderSearch);
-            if (p.beamWidth != defaults.beamWidth)
-                search["beam_width"] = p.beamWidth;
-            if (p.intermediateTurns != defaults.intermediateTurns)
-                search["intermediate_turns"] = p.intermediateTurns;
-            if (p.intermediateGrid != defaults.intermediateGrid)
-                search["intermediate_grid"] = p.intermediateGrid;
-            if (p.intermediateRotations != defaults.intermediateRotations)
-                search["intermediate_rotations"] = p.intermediateRotations;
-            if (!p.intermediateDepths.empty())
-                search["intermediate_depths"] = p.intermediateDepths;
-            if (p.collisionTolerance > 0.0)
-                search["collision_tolerance"] = p.collisionTolerance;
+            putUnlessDefault(search, "beam_width", p.beamWidth, d.beamWidth);
+            putUnlessDefault(search, "intermediate_turns", p.intermediateTurns, d.intermediateTurns);
+            putUnlessDefault(search, "intermediate_grid", p.intermediateGrid, d.intermediateGrid);
+            putUnlessDefault(search, "intermediate_rotations", p.intermediateRotations, d.intermediateRotations);
+            putUnlessDefault(search, "intermediate_depths", p.intermediateDepths, d.intermediateDepths);
+            putUnlessDefault(search, "collision_tolerance", p.collisionTolerance, d.collisionTolerance);
             return search;
         }
 

@@ -35,6 +35,23 @@ namespace needleplan::detail
         /** Shortest arc before an intermediate turn, radians. */
         constexpr double kMinLegAngle = 1e-6;
 
+        /** The node of the arc that leaves arc \e branchFrom at \e tp after the chain ending at
+            \e parent, to \e target (spins and pattern are the caller's). */
+        CandidateTree::Node nodeFrom(const CandidateTree &tree, int parent, int branchFrom, const TurningPoint &tp,
+                                     int target)
+        {
+            CandidateTree::Node node;
+            node.arc = tp.next;
+            node.target = target;
+            node.parent = parent;
+            node.branchFrom = branchFrom;
+            node.turnParam = tp.s;
+            node.spin = tp.spin;
+            node.cost = tree[parent].cost + tp.next.length();
+            node.rotation = tree[parent].rotation;
+            return node;
+        }
+
         bool withinLength(double cost, const SearchLimits &limits)
         {
             return !limits.maxLength || cost <= *limits.maxLength;
@@ -228,15 +245,7 @@ namespace needleplan::detail
             }
             previous = tree.add(via);
         }
-        CandidateTree::Node child;
-        child.arc = last.next;
-        child.target = target;
-        child.parent = previous;
-        child.branchFrom = previous;
-        child.turnParam = last.s;
-        child.spin = last.spin;
-        child.cost = tree[previous].cost + last.next.length();
-        child.rotation = tree[previous].rotation;
+        CandidateTree::Node child = nodeFrom(tree, previous, previous, last, target);
         child.spins = tree[previous].spins + 1;
         child.pattern = false;
         if (!withinArcLimits(child.arc, limits) || !withinLength(child.cost, limits))
@@ -269,15 +278,7 @@ namespace needleplan::detail
                     if (tp.residual > 1e-10 * radius_ || !allowedForwardAngle(tp.next) ||
                         !withinArcLimits(tp.next, limits) || !withinLength(cost, limits))
                         continue;
-                    CandidateTree::Node child;
-                    child.arc = tp.next;
-                    child.target = target;
-                    child.parent = node;
-                    child.branchFrom = on;
-                    child.turnParam = tp.s;
-                    child.spin = tp.spin;
-                    child.cost = cost;
-                    child.rotation = tree[node].rotation;
+                    CandidateTree::Node child = nodeFrom(tree, node, on, tp, target);
                     child.spins = tree[node].spins + spinsBack + 1;
                     child.pattern = tree[node].pattern && on == node;
                     added.push_back(tree.add(child));
