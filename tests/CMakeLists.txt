@@ -45,7 +45,8 @@ function(needleplan_ompl_test name)
 endfunction()
 
 needleplan_ompl_test(test_statespaces statespaces/NeedleStateSpaceTest.cpp statespaces/ControlTest.cpp)
-needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp validity/OmplValidityTest.cpp)
+needleplan_ompl_test(test_planners planners/MultiTargetInsertionPlannerTest.cpp validity/OmplValidityTest.cpp
+  planners/SequentialTargetsPlannerTest.cpp)
 needleplan_ompl_test(test_reliability reliability/LibraryApiBadInputTest.cpp)
 
 # The consumer project, built against the installed package, and a check of the plan it wrote.
