@@ -99,6 +99,46 @@ def summary(runs, baselines):
     return "\n".join(lines) + "\n"
 
 
+def condensed(runs, baselines):
+    """One row per family: needleplan against the baseline of least median damage."""
+    lines = ["| family | needleplan: success, damage, first / best plan s | best baseline by damage: success, "
+             "damage, time s | damage ratio | most reliable baseline | independent flexible |",
+             "|---|---|---|---|---|---|"]
+    for fam in sorted({r["family"] for r in runs}):
+        problems = sorted({r["problem"] for r in runs if r["family"] == fam})
+        per = defaultdict(list)
+        for r in runs:
+            if r["family"] == fam:
+                per[r["planner"]].append(r)
+
+        def stats(rs):
+            ok = [r for r in rs if r["success"]]
+            med = statistics.median([r["damage"] for r in ok]) if ok else None
+            return ok, med
+
+        ours, ours_med = stats(per.get("needleplan", []))
+        others = {p: stats(rs) for p, rs in per.items() if p != "needleplan"}
+        scored = [(med, p) for p, (ok, med) in others.items() if med is not None]
+        best = min(scored)[1] if scored else None
+        reliable = max(others, key=lambda p: (len(others[p][0]), -(others[p][1] or 1e300))) if others else None
+        ours_cell = (f"{len(ours)}/{len(per['needleplan'])}, {fmt(ours_med)}, "
+                     f"{fmt(statistics.median([r['first'] for r in ours]) if ours else None, 2)} / "
+                     f"{fmt(statistics.median([r['best'] for r in ours]) if ours else None, 2)}")
+        if best:
+            ok, med = others[best]
+            best_cell = (f"{best.replace('sequential ', '')}: {len(ok)}/{len(per[best])}, {fmt(med)}, "
+                         f"{fmt(statistics.median([r['first'] for r in ok]), 2)}")
+            ratio = fmt(ours_med / med, 2) if ours_med else "–"
+        else:
+            best_cell, ratio = "none succeeded", "–"
+        rel_ok = others[reliable][0] if reliable else []
+        rel_cell = f"{reliable.replace('sequential ', '')}: {len(rel_ok)}/{len(per[reliable])}" if reliable else "–"
+        flexible = [baselines[p]["independent_flexible"] for p in problems if baselines[p]["independent_flexible"]]
+        lines.append(f"| {fam} | {ours_cell} | {best_cell} | {ratio} | {rel_cell} | "
+                     f"{fmt(statistics.median(flexible) if flexible else None)} |")
+    return "\n".join(lines) + "\n"
+
+
 def plots(runs, out):
     families = sorted({r["family"] for r in runs})
     planners = sorted({r["planner"] for r in runs}, key=lambda p: (p != "needleplan", p))
@@ -141,8 +181,9 @@ def main():
     baselines = json.loads(Path(baselines_file).read_text())
     runs = load(db, baselines)
     (out / "summary.md").write_text(summary(runs, baselines))
+    (out / "summary_condensed.md").write_text(condensed(runs, baselines))
     plots(runs, out)
-    print((out / "summary.md").read_text(), end="")
+    print((out / "summary_condensed.md").read_text(), end="")
 
 
 if __name__ == "__main__":
