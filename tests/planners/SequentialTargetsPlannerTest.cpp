@@ -28,13 +28,7 @@ TEST(SequentialTargetsPlanner, ExtendsAStockControlPlannerToTwoTargetsThroughOne
     testing_support::quietOmpl();
     ompl::RNG::setSeed(11);
     auto space = testing_support::needleSpace(1.5, false, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
-    auto controlSi = std::make_shared<oc::SpaceInformation>(space, std::make_shared<NeedleControlSpace>(space, 1.0, M_PI));
-    controlSi->setStatePropagator(std::make_shared<NeedleStatePropagator>(controlSi));
-    controlSi->setPropagationStepSize(0.02);
-    controlSi->setMinMaxControlDuration(1, 25);
-    oc::SpaceInformation *raw = controlSi.get();
-    controlSi->setStateValidityChecker([raw](const ob::State *s) { return raw->satisfiesBounds(s); });
-    controlSi->setup();
+    const oc::SpaceInformationPtr controlSi = testing_support::controlSpaceInformation(space, 0.02, 25);
 
     const std::vector<Eigen::Vector3d> targets{{0.2, 0.1, 0.9}, {0.05, 0.25, 1.1}};
     const double tolerance = 0.05;

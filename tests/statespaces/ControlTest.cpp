@@ -34,20 +34,6 @@ namespace
 {
     constexpr double kRadius = 1.5;
 
-    oc::SpaceInformationPtr controlSpaceInformation(const ob::StateSpacePtr &space)
-    {
-        auto controls = std::make_shared<NeedleControlSpace>(space, 1.0, kPi);
-        auto si = std::make_shared<oc::SpaceInformation>(space, controls);
-        si->setStatePropagator(std::make_shared<NeedleStatePropagator>(si));
-        si->setPropagationStepSize(0.05);
-        si->setMinMaxControlDuration(1, 20);
-        // A raw pointer: capturing the shared pointer would make si own itself (a leak).
-        oc::SpaceInformation *raw = si.get();
-        si->setStateValidityChecker([raw](const ob::State *s) { return raw->satisfiesBounds(s); });
-        si->setup();
-        return si;
-    }
-
     /** Independent kinematics for one constant control: many tiny arcs (a rotation of the tip
         about the axis t x b through tip + R b, with Eigen's AngleAxis) alternated with tiny
         spins; this converges to the screw motion without sharing any of the library's code. */
@@ -77,7 +63,7 @@ namespace
 TEST(NeedleStatePropagator, AgreesWithTheSteeringFunction)
 {
     auto space = testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
-    const oc::SpaceInformationPtr si = controlSpaceInformation(space);
+    const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     NeedleStatePropagator propagator(si);
     RandomGeometry random(41);
     ob::ScopedState<> from(space), to(space), spun(space), end(space);
@@ -110,7 +96,7 @@ TEST(NeedleStatePropagator, AgreesWithTheSteeringFunction)
 TEST(NeedleStatePropagator, IsExactForCombinedSpinAndInsertion)
 {
     auto space = testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
-    const oc::SpaceInformationPtr si = controlSpaceInformation(space);
+    const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     NeedleStatePropagator propagator(si);
     RandomGeometry random(42);
     ob::ScopedState<> from(space), once(space), twice(space);
@@ -159,7 +145,7 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
     ompl::RNG::setSeed(7);
     auto space = testing_support::needleSpace(kRadius, false, Eigen::Vector3d(-0.6, -0.6, 0.0),
                                               Eigen::Vector3d(0.6, 0.6, 1.5));
-    const oc::SpaceInformationPtr si = controlSpaceInformation(space);
+    const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     const Eigen::Vector3d target(0.25, 0.15, 1.0);
     const double tolerance = 0.05;
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);

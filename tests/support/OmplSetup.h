@@ -2,11 +2,15 @@
 #ifndef NEEDLEPLAN_TESTS_OMPL_SETUP_H
 #define NEEDLEPLAN_TESTS_OMPL_SETUP_H
 
+#include "needleplan/statespaces/NeedleControlSpace.h"
+#include "needleplan/statespaces/NeedleStatePropagator.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/control/SpaceInformation.h>
 #include <ompl/util/Console.h>
 
+#include <cmath>
 #include <memory>
 
 namespace testing_support
@@ -25,6 +29,23 @@ namespace testing_support
         }
         space->setBounds(bounds);
         return space;
+    }
+
+    /** The needle's control formulation over \e space (speeds up to 1, spin rates up to pi,
+        steps of \e step, 1 to \e maxSteps steps per control), valid within the bounds. */
+    inline ompl::control::SpaceInformationPtr controlSpaceInformation(const ompl::base::StateSpacePtr &space,
+                                                                      double step = 0.05, unsigned maxSteps = 20)
+    {
+        auto controls = std::make_shared<needleplan::NeedleControlSpace>(space, 1.0, M_PI);
+        auto si = std::make_shared<ompl::control::SpaceInformation>(space, controls);
+        si->setStatePropagator(std::make_shared<needleplan::NeedleStatePropagator>(si));
+        si->setPropagationStepSize(step);
+        si->setMinMaxControlDuration(1, maxSteps);
+        // A raw pointer: capturing the shared pointer would make si own itself (a leak).
+        ompl::control::SpaceInformation *raw = si.get();
+        si->setStateValidityChecker([raw](const ompl::base::State *s) { return raw->satisfiesBounds(s); });
+        si->setup();
+        return si;
     }
 
     /** Keeps OMPL's console quiet in tests unless something is wrong. */
