@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 
 namespace needleplan
 {
@@ -58,21 +59,23 @@ namespace needleplan
             return list;
         }
 
+        /** Writes \e value under \e key if it is set. */
+        template <class T>
+        void putIfSet(ordered_json &out, const char *key, const std::optional<T> &value)
+        {
+            if (value)
+                out[key] = *value;
+        }
+
         ordered_json limits(const ClinicalLimits &l)
         {
             ordered_json out = ordered_json::object();
-            if (l.maxArcAngleDeg)
-                out["max_arc_angle_deg"] = *l.maxArcAngleDeg;
-            if (l.maxEntryAngleDeg)
-                out["max_entry_angle_deg"] = *l.maxEntryAngleDeg;
-            if (l.maxDepth)
-                out["max_depth"] = *l.maxDepth;
-            if (l.maxInsertionLength)
-                out["max_insertion_length"] = *l.maxInsertionLength;
-            if (l.maxSpins)
-                out["max_spins"] = *l.maxSpins;
-            if (l.minClearance)
-                out["min_clearance"] = *l.minClearance;
+            putIfSet(out, "max_arc_angle_deg", l.maxArcAngleDeg);
+            putIfSet(out, "max_entry_angle_deg", l.maxEntryAngleDeg);
+            putIfSet(out, "max_depth", l.maxDepth);
+            putIfSet(out, "max_insertion_length", l.maxInsertionLength);
+            putIfSet(out, "max_spins", l.maxSpins);
+            putIfSet(out, "min_clearance", l.minClearance);
             return out;
         }
     }  // namespace

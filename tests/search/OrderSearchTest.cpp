@@ -205,6 +205,12 @@ TEST(OrderSearch, ProblemFilesChooseTheSearch)
     EXPECT_EQ(orderSearchFor(9), OrderSearch::Beam);
     EXPECT_EQ(orderSearchFor(3, std::nullopt, 1), OrderSearch::BranchAndBound);
     // A problem round-trips through the writer bit for bit.
-    const Problem random = smallProblem(5, 3, 9);
+    Problem random = smallProblem(5, 3, 9);
     EXPECT_EQ(problemToJson(parseProblem(problemToJson(random), "again")), problemToJson(random));
+    random.limits = {170.0, 40.0, 1.9, 9.5, 12u, 0.01};  // every limit, through the writer and back
+    const Problem again = parseProblem(problemToJson(random), "again");
+    EXPECT_EQ(again.limits.maxArcAngleDeg, 170.0);
+    EXPECT_EQ(again.limits.maxSpins, 12u);
+    EXPECT_EQ(again.limits.minClearance, 0.01);
+    EXPECT_EQ(problemToJson(again), problemToJson(random));
 }
