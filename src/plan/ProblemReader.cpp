@@ -452,7 +452,7 @@ namespace needleplan
                                std::to_string(targets) + "; use \"beam\" or \"auto\"");
                     return search;
                 }
-            f.fail("must be \"auto\", \"exhaustive\", \"branch_and_bound\" or \"beam\", not \"" + name + "\"");
+            f.fail("must be \"auto\", \"exhaustive\", \"branch_and_bound\" or \"beam\", not \"" + printable(name) + "\"");
         }
 
         ClinicalLimits readLimits(const Field &f)

@@ -474,6 +474,8 @@ namespace
             {"RotationSamplesZero", with("search", R"({"rotation_samples": 0})"), "field 'search.rotation_samples'"},
             {"OrderSearchUnknown", with("search", R"({"rotation_samples": 12, "order_search": "greedy"})"),
              "field 'search.order_search'"},
+            {"OrderSearchWithANewline", with("search", R"({"rotation_samples": 12, "order_search": "br\nch"})"),
+             "field 'search.order_search'"},
             {"OrderSearchNumber", with("search", R"({"rotation_samples": 12, "order_search": 2})"),
              "field 'search.order_search'"},
             {"ExhaustiveNineTargets",
