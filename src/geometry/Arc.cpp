@@ -85,4 +85,27 @@ namespace needleplan
         }
         return std::min((p - start()).norm(), (p - end()).norm());
     }
+
+    double Arc::tangentLineDistance(const Eigen::Vector3d &p) const
+    {
+        // The tangent line at s is Q(s) + t t(s); p's offset from it has the component
+        // g(s) - R along the radius (g(s) = x cos s + y sin s = rho cos(s - psi)) and z along the
+        // normal. g sweeps an interval over [0, angle]: the ends, and +-rho where s = psi or
+        // psi + pi falls inside; the radial part is R's distance to that interval.
+        const Eigen::Vector3d rel = p - center;
+        const double x = rel.dot(e1);
+        const double y = rel.dot(e2);
+        const double z = rel.dot(normal());
+        const double atEnd = x * std::cos(angle) + y * std::sin(angle);
+        double lo = std::min(x, atEnd);
+        double hi = std::max(x, atEnd);
+        const double psi = std::atan2(y, x);
+        const double rho = std::hypot(x, y);
+        if (withinArc(psi, angle))
+            hi = rho;
+        if (withinArc(psi + kPi, angle))
+            lo = -rho;
+        const double radial = radius > hi ? radius - hi : (radius < lo ? lo - radius : 0.0);
+        return std::hypot(radial, z);
+    }
 }  // namespace needleplan

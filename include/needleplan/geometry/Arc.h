@@ -62,6 +62,9 @@ namespace needleplan
         std::pair<double, double> rangeAlong(const Eigen::Vector3d &direction) const;
         /** \brief Exact Euclidean distance from \e p to the arc (closed form). */
         double distanceTo(const Eigen::Vector3d &p) const;
+        /** \brief Least distance from \e p to the arc's tangent lines (the line of the heading
+            through each of its points), in closed form. */
+        double tangentLineDistance(const Eigen::Vector3d &p) const;
     };
 }  // namespace needleplan
 

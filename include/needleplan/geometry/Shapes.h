@@ -47,6 +47,14 @@ namespace needleplan
             const double t = squared > 0.0 ? std::clamp((p - a).dot(ab) / squared, 0.0, 1.0) : 0.0;
             return (a + t * ab - p).norm();
         }
+        /** \brief Distance from \e p to the segment's line; 0 if the segment is a point (it has
+            no line, and 0 is below the distance to any line through it). */
+        double lineDistanceTo(const Eigen::Vector3d &p) const
+        {
+            const Eigen::Vector3d ab = b - a;
+            const double length = ab.norm();
+            return length > 0.0 ? (p - a).cross(ab).norm() / length : 0.0;
+        }
     };
 }  // namespace needleplan
 
