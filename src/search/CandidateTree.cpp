@@ -3,6 +3,7 @@
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/geometry/BoundedTurningPoints.h"
 #include "needleplan/geometry/FirstArcFamily.h"
+#include "needleplan/geometry/LateralReach.h"
 #include "needleplan/geometry/ReachabilityTori.h"
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/search/RemainingDamageBound.h"
@@ -33,6 +34,8 @@ namespace needleplan::detail
             return arc.angle > 0.0 && arc.angle < kPi;
         }
 
+        constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
+
         /** Shortest arc before an intermediate turn, radians. */
         constexpr double kMinLegAngle = 1e-6;
 
@@ -62,6 +65,12 @@ namespace needleplan::detail
     std::vector<Arc> CandidateTree::reachableArcs(int node) const
     {
         std::vector<Arc> arcs;
+        reachableArcs(node, arcs);
+        return arcs;
+    }
+
+    void CandidateTree::reachableArcs(int node, std::vector<Arc> &arcs) const
+    {
         double upTo = (*this)[node].arc.angle;
         for (int on = node; on >= 0; on = (*this)[on].branchFrom)
         {
@@ -69,7 +78,6 @@ namespace needleplan::detail
             arcs.back().angle = upTo;
             upTo = (*this)[on].turnParam;
         }
-        return arcs;
     }
 
     void CandidateTree::reachableChannel(int node, std::vector<Arc> &arcs, std::vector<Segment> &segments) const
@@ -192,7 +200,7 @@ namespace needleplan::detail
                 leg.arc = extendedLeg(arc);
                 leg.rotation = alpha;
                 std::vector<Leg> legs{leg};
-                addLegs(tree, -1, legs, first, settings_.maxIntermediateTurns - 1, added);
+                addLegs(tree, -1, legs, first, settings_.maxIntermediateTurns - 1, kNoCeiling, added);
             }
         }
     }
@@ -303,7 +311,7 @@ namespace needleplan::detail
     }
 
     void ChainGrowth::addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
-                              std::vector<int> &added) const
+                              double ceiling, std::vector<int> &added) const
     {
         const Arc last = legs.back().arc;  // a copy: legs grows below
         for (const TurningPoint &tp : findTurningPoints(last, targets_[std::size_t(target)]))
@@ -321,8 +329,10 @@ namespace needleplan::detail
                 next.arc = extendedLeg(tp.next);
                 next.turnParam = tp.s;
                 next.spin = tp.spin;
+                if (legProvablyAbove(tree, node, next.arc, target, ceiling))
+                    continue;
                 legs.push_back(next);
-                addLegs(tree, node, legs, target, turnsLeft - 1, added);
+                addLegs(tree, node, legs, target, turnsLeft - 1, ceiling, added);
                 legs.pop_back();
             }
     }
@@ -373,7 +383,8 @@ namespace needleplan::detail
         added.push_back(tree.add(child));
     }
 
-    void ChainGrowth::addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const
+    void ChainGrowth::addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                                  double ceiling) const
     {
         if (bounded())
             return addBoundedChildren(tree, node, target, added);
@@ -402,8 +413,9 @@ namespace needleplan::detail
                     child.pattern = tree[node].pattern && on == node;
                     added.push_back(tree.add(child));
                 }
-            if (settings_.maxIntermediateTurns > 0)
-                addLegsFromChannel(tree, node, on, reachable, spinsBack, target, added);
+            // Every path through a waypoint leaves this arc along its heading.
+            if (settings_.maxIntermediateTurns > 0 && !legProvablyAbove(tree, node, reachable, target, ceiling))
+                addLegsFromChannel(tree, node, on, reachable, spinsBack, target, ceiling, added);
             if (!settings_.treeOfArcs)
                 break;
             upTo = tree[on].turnParam;
@@ -413,7 +425,8 @@ namespace needleplan::detail
     }
 
     void ChainGrowth::addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable,
-                                         unsigned spinsBack, int target, std::vector<int> &added) const
+                                         unsigned spinsBack, int target, double ceiling,
+                                         std::vector<int> &added) const
     {
         for (const Eigen::Vector3d &waypoint : settings_.waypoints)
             for (const TurningPoint &tp : findTurningPoints(reachable, waypoint))
@@ -426,9 +439,30 @@ namespace needleplan::detail
                 leg.turnParam = tp.s;
                 leg.spin = tp.spin;
                 leg.spinsBack = spinsBack;
+                if (legProvablyAbove(tree, node, leg.arc, target, ceiling))
+                    continue;
                 std::vector<Leg> legs{leg};
-                addLegs(tree, node, legs, target, settings_.maxIntermediateTurns - 1, added);
+                addLegs(tree, node, legs, target, settings_.maxIntermediateTurns - 1, ceiling, added);
             }
+    }
+
+    bool ChainGrowth::legProvablyAbove(const CandidateTree &tree, int node, const Arc &leg, int target,
+                                       double ceiling) const
+    {
+        // The rest of the path leaves the leg along its heading: leastPathLength bounds it, and
+        // the targets after this one add at least nothing.
+        if (!settings_.curvatureBounds || !(ceiling < kNoCeiling))
+            return false;
+        const double reach = leastPathLength(leg, targets_[std::size_t(target)], radius_);
+        const double cost = node >= 0 ? tree[node].cost : 0.0;
+        return cost + reach * (1.0 - limit::kBoundSlack) > ceiling;
+    }
+
+    bool ChainGrowth::provablyAbove(const CandidateTree &tree, int node, double ceiling) const
+    {
+        if (!settings_.curvatureBounds || !(ceiling < kNoCeiling))
+            return false;
+        return tree[node].cost + curvatureAwareBound(tree, node) * (1.0 - limit::kBoundSlack) > ceiling;
     }
 
     bool ChainGrowth::isChainValid(CandidateTree &tree, int node) const
@@ -458,29 +492,42 @@ namespace needleplan::detail
         return settings_.treeOfArcs ? tree.reachableArcs(node) : std::vector<Arc>{tree[node].arc};
     }
 
+    void ChainGrowth::startChannel(const CandidateTree &tree, int node, std::vector<Arc> &arcs,
+                                   std::vector<Segment> &segments) const
+    {
+        if (settings_.treeOfArcs)
+            return tree.reachableChannel(node, arcs, segments);
+        const CsPath last = tree.insertionOf(node);
+        arcs.push_back(last.arc);
+        if (last.straight > 0.0)
+            segments.push_back({last.arc.end(), last.end()});
+    }
+
     double ChainGrowth::remainingBound(const CandidateTree &tree, int node) const
     {
-        const unsigned reached = tree.reachedMask(node);
-        std::vector<Eigen::Vector3d> remaining;
-        for (std::size_t t = 0; t < targets_.size(); ++t)
-            if ((reached & (1u << t)) == 0)
-                remaining.push_back(targets_[t]);
-        if (remaining.empty())
+        const unsigned remaining = allTargets() & ~tree.reachedMask(node);
+        if (remaining == 0)
             return 0.0;
-        if (!bounded())
-            return remainingDamageBound(startArcs(tree, node), remaining);
-        std::vector<Arc> arcs;
-        std::vector<Segment> segments;
-        if (settings_.treeOfArcs)
-            tree.reachableChannel(node, arcs, segments);
+        channelArcs_.clear();
+        channelSegments_.clear();
+        if (bounded())
+            startChannel(tree, node, channelArcs_, channelSegments_);
+        else if (settings_.treeOfArcs)
+            tree.reachableArcs(node, channelArcs_);
         else
-        {
-            const CsPath last = tree.insertionOf(node);
-            arcs.push_back(last.arc);
-            if (last.straight > 0.0)
-                segments.push_back({last.arc.end(), last.end()});
-        }
-        return remainingDamageBound(arcs, segments, remaining);
+            channelArcs_.push_back(tree[node].arc);
+        return remainingDamageBound(channelArcs_, channelSegments_, targets_, remaining);
+    }
+
+    double ChainGrowth::curvatureAwareBound(const CandidateTree &tree, int node) const
+    {
+        const unsigned remaining = allTargets() & ~tree.reachedMask(node);
+        if (remaining == 0)
+            return 0.0;
+        channelArcs_.clear();
+        channelSegments_.clear();
+        startChannel(tree, node, channelArcs_, channelSegments_);
+        return curvatureAwareDamageBound(channelArcs_, channelSegments_, targets_, remaining, radius_);
     }
 
     bool ChainGrowth::withinSpinLimit(const CandidateTree &tree, int node) const

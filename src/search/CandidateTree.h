@@ -12,6 +12,7 @@
 #include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 namespace needleplan::detail
@@ -53,6 +54,8 @@ namespace needleplan::detail
         /** The arcs a next arc may start on, from the end of \e node's arc back to the port: the
             whole last arc, then each arc it grew from, up to its branch point. */
         std::vector<Arc> reachableArcs(int node) const;
+        /** reachableArcs(), appended to \e arcs. */
+        void reachableArcs(int node, std::vector<Arc> &arcs) const;
         /** reachableArcs() and, with bounded curvature, the straight pieces of those insertions. */
         void reachableChannel(int node, std::vector<Arc> &arcs, std::vector<Segment> &segments) const;
         /** Node \e n's insertion: its arc, then its straight piece. */
@@ -69,7 +72,8 @@ namespace needleplan::detail
     };
 
     /** The growth rules every order search shares: which first arcs a port offers and which arcs
-        continue a chain, under the settings' clinical limits and the tree or pattern rule. */
+        continue a chain, under the settings' clinical limits and the tree or pattern rule. One
+        search on one thread uses it (the bounds keep working space in it). */
     class ChainGrowth
     {
     public:
@@ -82,8 +86,13 @@ namespace needleplan::detail
         void addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
                       const std::vector<double> &rotations, std::vector<int> &added) const;
         /** Adds to \e tree every arc from the chain ending at \e node to \e target and appends
-            their nodes to \e added, in the order of the arcs retracted to, then increasing s. */
-        void addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const;
+            their nodes to \e added, in the order of the arcs retracted to, then increasing s.
+            Paths through waypoints that provably cost more than \e ceiling are left out. */
+        void addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                         double ceiling = std::numeric_limits<double>::infinity()) const;
+        /** True if every chain through \e node provably costs more than \e ceiling (its damage
+            plus curvatureAwareBound, shaved by the round-off slack). */
+        bool provablyAbove(const CandidateTree &tree, int node, double ceiling) const;
         /** True if every arc of the chain ending at \e node is allowed by the validator; each
             arc is checked once per tree and the answer kept on its node. */
         bool isChainValid(CandidateTree &tree, int node) const;
@@ -97,6 +106,8 @@ namespace needleplan::detail
         }
         /** remainingDamageBound for the targets the chain ending at \e node has not reached. */
         double remainingBound(const CandidateTree &tree, int node) const;
+        /** curvatureAwareDamageBound for the same targets: tighter, and dearer to compute. */
+        double curvatureAwareBound(const CandidateTree &tree, int node) const;
         /** True if the chain ending at \e node keeps to the spin limit. */
         bool withinSpinLimit(const CandidateTree &tree, int node) const;
 
@@ -126,6 +137,15 @@ namespace needleplan::detail
             double end{0.0};        // where the next leg starts on it
         };
         static Arc extendedLeg(Arc arc);
+        /** Every target's bit. */
+        unsigned allTargets() const
+        {
+            return targets_.size() >= 32 ? ~0u : (1u << unsigned(targets_.size())) - 1u;
+        }
+        /** The channel a next insertion of the chain ending at \e node may start on, straight
+            pieces apart (startArcs' rule). */
+        void startChannel(const CandidateTree &tree, int node, std::vector<Arc> &arcs,
+                          std::vector<Segment> &segments) const;
         /** Bounded curvature: the straight insertion to \e first, or the CS path from the
             heading of the entry cone closest to it; with a template, the CS path from its heading. */
         void addStraightRoot(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
@@ -144,10 +164,13 @@ namespace needleplan::detail
         bool isUsableTurn(const TurningPoint &tp) const;
         /** Paths to \e target that leave the channel at \e reachable towards a waypoint. */
         void addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable, unsigned spinsBack,
-                                int target, std::vector<int> &added) const;
+                                int target, double ceiling, std::vector<int> &added) const;
         /** Ends the path of \e legs at \e target, or turns towards another waypoint. */
         void addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
-                     std::vector<int> &added) const;
+                     double ceiling, std::vector<int> &added) const;
+        /** True if every path that runs along \e leg after the chain ending at \e node and then
+            on to \e target provably costs more than \e ceiling. */
+        bool legProvablyAbove(const CandidateTree &tree, int node, const Arc &leg, int target, double ceiling) const;
         /** Adds the legs cut at their turns and the arc from the last one to \e target. */
         void commitLegs(CandidateTree &tree, int node, const std::vector<Leg> &legs, const TurningPoint &last,
                         int target, std::vector<int> &added) const;
@@ -156,6 +179,10 @@ namespace needleplan::detail
         const std::vector<Eigen::Vector3d> &targets_;
         const ArcValidator *validator_;
         const SearchSettings &settings_;
+        // The bounds' working space, kept between calls so that they allocate nothing: a
+        // ChainGrowth belongs to one search on one thread.
+        mutable std::vector<Arc> channelArcs_;
+        mutable std::vector<Segment> channelSegments_;
     };
 }  // namespace needleplan::detail
 

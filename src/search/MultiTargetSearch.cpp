@@ -81,7 +81,8 @@ namespace needleplan
     }
 
     void MultiTargetSearch::grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
-                                 const std::vector<int> &order, std::size_t depth, std::vector<int> &leaves) const
+                                 const std::vector<int> &order, std::size_t depth, double ceiling,
+                                 std::vector<int> &leaves) const
     {
         if (depth + 1 == order.size())
         {
@@ -89,9 +90,10 @@ namespace needleplan
             return;
         }
         std::vector<int> children;
-        growth.addChildren(tree, node, order[depth + 1], children);
+        growth.addChildren(tree, node, order[depth + 1], children, ceiling);
         for (int child : children)
-            grow(tree, growth, child, order, depth + 1, leaves);
+            if (!growth.provablyAbove(tree, child, ceiling))
+                grow(tree, growth, child, order, depth + 1, ceiling, leaves);
     }
 
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
@@ -122,15 +124,40 @@ namespace needleplan
     BestChains MultiTargetSearch::bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
                                                  const std::vector<double> &rotations) const
     {
+        const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
+        double ceiling = kInfinity;
+        if (settings_.maxIntermediateTurns > 0 && settings_.curvatureBounds)
+        {
+            // The paper's pattern is a subset of these chains and cheap to search: its best
+            // bounds the best from above, and the bounds then cut most of the paths through
+            // waypoints unexplored. Every chain cut costs more than both bests, so neither
+            // changes, ties included.
+            SearchSettings pattern = settings_;
+            pattern.treeOfArcs = false;
+            pattern.maxIntermediateTurns = 0;
+            pattern.alsoPattern = false;
+            const detail::ChainGrowth patternGrowth(radius_, targets_, validator_, pattern);
+            const BestChains best = bestChainsBelow(patternGrowth, port, order, rotations, kInfinity);
+            if (best.best)
+                ceiling = best.best->damage();
+        }
+        return bestChainsBelow(growth, port, order, rotations, ceiling);
+    }
+
+    BestChains MultiTargetSearch::bestChainsBelow(const detail::ChainGrowth &growth, const Eigen::Vector3d &port,
+                                                  const std::vector<int> &order, const std::vector<double> &rotations,
+                                                  double ceiling) const
+    {
         // Enumerate every chain (closed-form turning points make that as cheap as pruning
         // would), then validate in order of damage: the first valid one is the answer, and
         // arcs of cheaper chains that turned out blocked are never checked twice.
-        const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
+        const bool alsoPattern = growth.settings().alsoPattern;
         detail::CandidateTree tree;
         std::vector<int> roots, leaves;
         growth.addRoots(tree, port, order[0], order.size() > 1 ? order[1] : -1, rotations, roots);
         for (int root : roots)
-            grow(tree, growth, root, order, 0, leaves);
+            if (!growth.provablyAbove(tree, root, ceiling))
+                grow(tree, growth, root, order, 0, ceiling, leaves);
         // Ties keep the chain found first (rotation index, then turning point in increasing s).
         std::stable_sort(leaves.begin(), leaves.end(),
                          [&tree](int a, int b) { return tree[a].cost < tree[b].cost; });
@@ -146,9 +173,9 @@ namespace needleplan
                 continue;
             if (!found.best)
                 found.best = tree.chainOf(leaf, port);
-            if (pattern && settings_.alsoPattern)
+            if (pattern && alsoPattern)
                 found.pattern = tree.chainOf(leaf, port);
-            if (found.pattern || !settings_.alsoPattern)
+            if (found.pattern || !alsoPattern)
                 break;
         }
         return found;

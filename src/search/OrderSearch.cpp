@@ -187,8 +187,10 @@ namespace needleplan::detail
         // Children live above this mark and are dropped when the branch is done.
         const std::size_t mark = tree_.nodes.size();
         std::vector<int> children;
+        // Paths through waypoints are never the pattern's: one that provably costs more than the
+        // best so far would be cut by its key anyway, so it need not be built.
         for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond_))
-            growth_.addChildren(tree_, node, target, children);
+            growth_.addChildren(tree_, node, target, children, best_);
         for (const auto &[key, child] : rankedByKey(growth_, tree_, children))
         {
             if (blocked(node) || exhausted())

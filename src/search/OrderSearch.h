@@ -18,7 +18,8 @@ namespace needleplan::detail
     /** Best chains from one port over every order (or one fixed order), depth first over the
         order and the arcs together. A branch is cut when its damage plus the bound on the damage
         still to come (remainingDamageBound) cannot beat the best chain found so far; siblings are
-        tried in increasing order of that sum, so good chains come early and cut the most. */
+        tried in increasing order of that sum, so good chains come early and cut the most. Paths
+        through waypoints that provably cost more than the best so far are not built. */
     class BranchAndBound
     {
     public:

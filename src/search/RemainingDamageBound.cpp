@@ -1,6 +1,11 @@
 #include "needleplan/search/RemainingDamageBound.h"
 
+#include "needleplan/geometry/LateralReach.h"
+
+#include "needleplan/Limits.h"
+
 #include <algorithm>
+#include <array>
 #include <limits>
 
 namespace needleplan
@@ -18,27 +23,119 @@ namespace needleplan
             return nearest;
         }
 
-        /** Prim's algorithm over the targets and one more vertex, the reachable set, whose
-            distance to target i is toSet[i]. */
-        double spanningTreeLength(const std::vector<Eigen::Vector3d> &targets, const std::vector<double> &toSet)
+        double reachFromSet(const std::vector<Arc> &arcs, const std::vector<Segment> &segments,
+                            const Eigen::Vector3d &p, double radius)
+        {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (const Arc &arc : arcs)
+                nearest = std::min(nearest, leastPathLength(arc, p, radius));
+            for (const Segment &segment : segments)
+                nearest = std::min(nearest, leastPathLength(segment, p, radius));
+            return nearest;
+        }
+
+        /** The points a bound runs over, with room for the distances it works with: on the
+            stack for a search's targets, on the heap beyond. */
+        class Terminals
+        {
+        public:
+            explicit Terminals(std::size_t count)
+              : count_(count)
+            {
+                if (count_ > limit::kMaxTargets)
+                {
+                    heapPoints_.resize(count_);
+                    heapToSet_.resize(count_);
+                    heapAttach_.resize(count_);
+                }
+            }
+            std::size_t size() const
+            {
+                return count_;
+            }
+            const Eigen::Vector3d *&point(std::size_t i)
+            {
+                return count_ > limit::kMaxTargets ? heapPoints_[i] : points_[i];
+            }
+            double *toSet()
+            {
+                return count_ > limit::kMaxTargets ? heapToSet_.data() : toSet_.data();
+            }
+            double *attach()
+            {
+                return count_ > limit::kMaxTargets ? heapAttach_.data() : attach_.data();
+            }
+
+        private:
+            std::size_t count_;
+            std::array<const Eigen::Vector3d *, limit::kMaxTargets> points_{};
+            std::array<double, limit::kMaxTargets> toSet_{}, attach_{};
+            std::vector<const Eigen::Vector3d *> heapPoints_;
+            std::vector<double> heapToSet_, heapAttach_;
+        };
+
+        /** Prim's algorithm over the terminals and one more vertex, the reachable set, whose
+            distance to terminal i is toSet()[i]. */
+        double spanningTreeLength(Terminals &terminals)
         {
             // Start the tree at the set: each target's attachment cost is its distance to it.
-            std::vector<double> attach = toSet;
-            std::vector<bool> inTree(targets.size(), false);
+            // A terminal in the tree has its attachment set to -1 (a real one is >= 0).
+            const std::size_t n = terminals.size();
+            double *attach = terminals.attach();
+            std::copy(terminals.toSet(), terminals.toSet() + n, attach);
             double length = 0.0;
-            for (std::size_t added = 0; added < targets.size(); ++added)
+            for (std::size_t added = 0; added < n; ++added)
             {
-                std::size_t next = targets.size();
-                for (std::size_t i = 0; i < targets.size(); ++i)
-                    if (!inTree[i] && (next == targets.size() || attach[i] < attach[next]))
+                std::size_t next = n;
+                for (std::size_t i = 0; i < n; ++i)
+                    if (attach[i] >= 0.0 && (next == n || attach[i] < attach[next]))
                         next = i;
-                inTree[next] = true;
                 length += attach[next];
-                for (std::size_t i = 0; i < targets.size(); ++i)
-                    if (!inTree[i])
-                        attach[i] = std::min(attach[i], (targets[i] - targets[next]).norm());
+                attach[next] = -1.0;
+                const Eigen::Vector3d &joined = *terminals.point(next);
+                for (std::size_t i = 0; i < n; ++i)
+                    if (attach[i] >= 0.0)
+                        attach[i] = std::min(attach[i], (*terminals.point(i) - joined).norm());
             }
             return length;
+        }
+
+        /** The larger of the farthest attachment and half the spanning tree (see the header). */
+        double steinerBound(Terminals &terminals)
+        {
+            const double farthest = *std::max_element(terminals.toSet(), terminals.toSet() + terminals.size());
+            return std::max(farthest, 0.5 * spanningTreeLength(terminals));
+        }
+
+        /** The bound over \e terminals, each one's distance to the set given by \e toSet. */
+        template <typename ToSet>
+        double boundOver(Terminals &terminals, bool emptySet, ToSet toSet)
+        {
+            if (terminals.size() == 0)
+                return 0.0;
+            if (emptySet)
+                return std::numeric_limits<double>::infinity();
+            for (std::size_t i = 0; i < terminals.size(); ++i)
+                terminals.toSet()[i] = toSet(*terminals.point(i));
+            return steinerBound(terminals);
+        }
+
+        Terminals terminalsOf(const std::vector<Eigen::Vector3d> &points)
+        {
+            Terminals terminals(points.size());
+            for (std::size_t i = 0; i < points.size(); ++i)
+                terminals.point(i) = &points[i];
+            return terminals;
+        }
+
+        Terminals terminalsOf(const std::vector<Eigen::Vector3d> &targets, unsigned mask)
+        {
+            Terminals terminals(std::size_t(__builtin_popcount(mask)));
+            std::size_t k = 0;
+            for (std::size_t t = 0; t < targets.size(); ++t)
+                if ((mask & (1u << t)) != 0)
+                    terminals.point(k++) = &targets[t];
+            return terminals;
         }
     }  // namespace
 
@@ -50,14 +147,32 @@ namespace needleplan
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                 const std::vector<Eigen::Vector3d> &remaining)
     {
-        if (remaining.empty())
-            return 0.0;
-        if (reachable.empty() && straight.empty())
-            return std::numeric_limits<double>::infinity();
-        std::vector<double> toSet(remaining.size());
-        for (std::size_t i = 0; i < remaining.size(); ++i)
-            toSet[i] = distanceToSet(reachable, straight, remaining[i]);
-        const double farthest = *std::max_element(toSet.begin(), toSet.end());
-        return std::max(farthest, 0.5 * spanningTreeLength(remaining, toSet));
+        Terminals terminals = terminalsOf(remaining);
+        return boundOver(terminals, reachable.empty() && straight.empty(),
+                         [&](const Eigen::Vector3d &p) { return distanceToSet(reachable, straight, p); });
+    }
+
+    double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining)
+    {
+        Terminals terminals = terminalsOf(targets, remaining);
+        return boundOver(terminals, reachable.empty() && straight.empty(),
+                         [&](const Eigen::Vector3d &p) { return distanceToSet(reachable, straight, p); });
+    }
+
+    double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                     const std::vector<Eigen::Vector3d> &remaining, double radius)
+    {
+        Terminals terminals = terminalsOf(remaining);
+        return boundOver(terminals, reachable.empty() && straight.empty(),
+                         [&](const Eigen::Vector3d &p) { return reachFromSet(reachable, straight, p, radius); });
+    }
+
+    double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius)
+    {
+        Terminals terminals = terminalsOf(targets, remaining);
+        return boundOver(terminals, reachable.empty() && straight.empty(),
+                         [&](const Eigen::Vector3d &p) { return reachFromSet(reachable, straight, p, radius); });
     }
 }  // namespace needleplan

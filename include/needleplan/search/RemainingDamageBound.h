@@ -24,6 +24,26 @@ namespace needleplan
     /** \brief The same bound when the reachable channel also has straight pieces (bounded curvature). */
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                 const std::vector<Eigen::Vector3d> &remaining);
+    /** \brief remainingDamageBound over the \e targets whose bit is set in \e remaining (the
+        search's form: no copies, no allocation). */
+    double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining);
+    /** \brief The same bound with the needle's curvature (at most 1/\e radius) taken into account.
+
+        The new arcs hold, for every remaining target, a path from a point of the channel to it
+        that leaves along the channel's heading there and bends at most 1/R: one insertion, or
+        several, each starting tangent to the one before. Such a path is at least as long as
+        leastLengthToOffset of the target's distance from the channel's nearest tangent line, and
+        as the distance. That larger length replaces the distance to the set: as the farthest
+        target's, and as each target's edge to the set in the spanning tree (an optimal tree
+        walked around twice enters each of its branches from the set along such a path and
+        leaves it along one reversed). It is never below remainingDamageBound, and far above it
+        for targets beside the channel, which the needle cannot reach sideways. */
+    double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                     const std::vector<Eigen::Vector3d> &remaining, double radius);
+    /** \brief curvatureAwareDamageBound over the \e targets whose bit is set in \e remaining. */
+    double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
+                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius);
 }  // namespace needleplan
 
 #endif

@@ -90,6 +90,10 @@ namespace needleplan
         unsigned rotationSamples{defaults::kRotationSamples};
         /** \brief Reject turning-point searches the reachability tori rule out (never changes a result). */
         bool reachabilityFilter{defaults::kReachabilityFilter};
+        /** \brief Cut branches by the curvature-aware bounds (curvatureAwareDamageBound,
+            leastPathLength): in branch and bound, and through waypoints against the best so far
+            or the pattern's best. It never changes a result; off only to measure what it saves. */
+        bool curvatureBounds{true};
         /** \brief Let each later arc start on any arc the needle can retract to (a tree of
             arcs), not only on the arc just inserted (the paper's pattern). */
         bool treeOfArcs{defaults::kTreeOfArcs};

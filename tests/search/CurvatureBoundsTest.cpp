@@ -1,0 +1,147 @@
+// The curvature-aware bounds: curvatureAwareDamageBound is never below remainingDamageBound and
+// never above the damage the best chains of seeded problems actually insert after each of their
+// arcs; and the searches that cut by them (branch and bound and the exhaustive search, with
+// intermediate turns, with and without obstacles) give bit for bit the same chains and maps with
+// SearchSettings::curvatureBounds off. Every plan compared also replays independently.
+#include "needleplan/plan/ProblemReader.h"
+#include "needleplan/plan/ProblemWriter.h"
+#include "needleplan/plan/RandomProblem.h"
+#include "needleplan/search/AnalyticArcValidator.h"
+#include "needleplan/search/MultiTargetSearch.h"
+#include "needleplan/search/RemainingDamageBound.h"
+#include "needleplan/search/SearchSettingsFor.h"
+#include "needleplan/solver/ProblemSolver.h"
+#include "support/PlanChecks.h"
+
+#include <gtest/gtest.h>
+
+using namespace needleplan;
+
+namespace
+{
+    Problem seeded(std::size_t targets, std::size_t spheres, std::uint64_t seed, unsigned grid, unsigned rotations)
+    {
+        RandomProblemSpec spec;
+        spec.targets = targets;
+        spec.spheres = spheres;
+        spec.seed = seed;
+        spec.ports.nx = spec.ports.ny = grid;
+        spec.rotationSamples = rotations;
+        return parseProblem(problemToJson(randomProblem(spec)), "random problem");
+    }
+
+    SearchResult search(const Problem &problem, const AnalyticArcValidator &validator, OrderSearch mode,
+                        bool curvatureBounds, unsigned threads = 2)
+    {
+        SearchSettings settings = settingsFor(problem, threads);
+        settings.orderSearch = mode;
+        settings.curvatureBounds = curvatureBounds;
+        return MultiTargetSearch(problem.radius, problem.targets, &validator, settings).run(problem.ports);
+    }
+
+    void expectSameChain(const std::optional<InsertionChain> &a, const std::optional<InsertionChain> &b)
+    {
+        ASSERT_EQ(a.has_value(), b.has_value());
+        if (!a)
+            return;
+        EXPECT_EQ(a->damage(), b->damage());
+        EXPECT_EQ(a->order, b->order);
+        EXPECT_EQ(a->port, b->port);
+        EXPECT_EQ(a->rotation, b->rotation);
+        ASSERT_EQ(a->arcs.size(), b->arcs.size());
+        for (std::size_t k = 0; k < a->arcs.size(); ++k)
+        {
+            EXPECT_EQ(a->arcs[k].arc.angle, b->arcs[k].arc.angle);
+            EXPECT_EQ(a->arcs[k].turnParam, b->arcs[k].turnParam);
+            EXPECT_EQ(a->arcs[k].startsOn, b->arcs[k].startsOn);
+        }
+    }
+
+    void expectSameResult(const SearchResult &a, const SearchResult &b)
+    {
+        expectSameChain(a.best, b.best);
+        expectSameChain(a.bestPattern, b.bestPattern);
+        EXPECT_EQ(a.maps.orders, b.maps.orders);
+        EXPECT_EQ(a.maps.perOrder, b.maps.perOrder);
+        EXPECT_EQ(a.maps.minimum, b.maps.minimum);
+    }
+
+    /** The damage inserted after arc \e k of \e chain. */
+    double damageAfter(const InsertionChain &chain, std::size_t k)
+    {
+        double after = 0.0;
+        for (std::size_t j = k + 1; j < chain.arcs.size(); ++j)
+            after += chain.arcs[j].arc.length() + chain.arcs[j].straight;
+        return after;
+    }
+}  // namespace
+
+TEST(CurvatureBounds, AreValidAlongTheBestChainsAndNeverBelowTheSteinerBound)
+{
+    std::size_t checked = 0, tighter = 0;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+        for (bool tree : {false, true})
+        {
+            Problem problem = seeded(4, 0, 300 + seed, 3, 36);
+            problem.treeOfArcs = tree;
+            const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+            const SearchResult result = search(problem, validator, OrderSearch::Exhaustive, true);
+            ASSERT_TRUE(result.best);
+            const InsertionChain &chain = *result.best;
+            for (std::size_t k = 0; k + 1 < chain.arcs.size(); ++k)
+            {
+                // Later arcs start on arcs 0..k (the whole arcs: a superset of the channel, so
+                // the bound from it is lower still) or on later ones.
+                std::vector<Arc> channel;
+                for (std::size_t j = 0; j <= k; ++j)
+                    channel.push_back(chain.arcs[j].arc);
+                std::vector<Eigen::Vector3d> remaining;
+                for (std::size_t j = k + 1; j < chain.arcs.size(); ++j)
+                    remaining.push_back(problem.targets[std::size_t(chain.arcs[j].target)]);
+                const double steiner = remainingDamageBound(channel, remaining);
+                const double curved = curvatureAwareDamageBound(channel, {}, remaining, problem.radius);
+                EXPECT_GE(curved, steiner) << seed;
+                EXPECT_LE(curved, damageAfter(chain, k) * (1.0 + 1e-12)) << seed << " after arc " << k;
+                ++checked;
+                tighter += curved > steiner * (1.0 + 1e-6) ? 1 : 0;
+            }
+        }
+    EXPECT_GT(checked, 30u);
+    EXPECT_GT(tighter, 0u);  // the curvature adds something somewhere
+}
+
+TEST(CurvatureBounds, CutNothingThatWinsWithIntermediateTurnsAndObstacles)
+{
+    for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    {
+        Problem problem = seeded(3, seed == 1 ? 0 : 3, 700 + seed, 2, 12);
+        problem.intermediateTurns = 1;
+        problem.intermediateGrid = 3;
+        problem.intermediateRotations = 6;
+        problem.treeOfArcs = seed == 2;
+        const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+        for (OrderSearch mode : {OrderSearch::BranchAndBound, OrderSearch::Exhaustive})
+        {
+            const SearchResult on = search(problem, validator, mode, true);
+            const SearchResult off = search(problem, validator, mode, false);
+            SCOPED_TRACE(testing::Message() << "seed " << seed << " mode " << int(mode));
+            expectSameResult(on, off);
+            if (seed == 1)
+                EXPECT_EQ(on.maps.minimum, search(problem, validator, mode, true, 1).maps.minimum);
+        }
+    }
+}
+
+TEST(CurvatureBounds, ThePlansOfIntermediateTurnsReplay)
+{
+    Problem problem = seeded(3, 2, 811, 2, 12);
+    problem.intermediateTurns = 1;
+    problem.intermediateGrid = 3;
+    problem.intermediateRotations = 6;
+    const Solution solution = solveProblem(problem, 2);
+    ASSERT_TRUE(solution.plan.feasible) << solution.plan.reason;
+    const replay::Report report = testing_support::replayLibraryPlan(
+        solution.plan, replay::worldFromProblem(nlohmann::json::parse(problemToJson(problem))));
+    EXPECT_TRUE(report.ok) << (report.failures.empty() ? "" : report.failures.front());
+    EXPECT_NEAR(report.tissueDamage, solution.plan.tissueDamage, 1e-9);
+}
