@@ -47,8 +47,12 @@ namespace needleplan
     bool turningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out)
     {
         const double r = arc.radius;
-        const Eigen::Vector3d point = arc.pointAt(s);
-        const Eigen::Vector3d heading = arc.headingAt(s);
+        // Arc::pointAt, headingAt and bevelAt, the same expressions from one sine and cosine.
+        const double cosS = std::cos(s);
+        const double sinS = std::sin(s);
+        const Eigen::Vector3d point = arc.center + r * (arc.e1 * cosS + arc.e2 * sinS);
+        const Eigen::Vector3d heading = -arc.e1 * sinS + arc.e2 * cosS;
+        const Eigen::Vector3d bevel = -(arc.e1 * cosS + arc.e2 * sinS);
         const Eigen::Vector3d d = target - point;
         const double a = d.dot(heading);
         const Eigen::Vector3d across = d - a * heading;
@@ -63,7 +67,7 @@ namespace needleplan
         out.next.e1 = -m;
         out.next.e2 = heading;
         out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
-        out.spin = signedAngle(arc.bevelAt(s), m, heading);
+        out.spin = signedAngle(bevel, m, heading);
         out.residual = std::abs(std::hypot(a, r - b) - r);
         return true;
     }
