@@ -47,7 +47,12 @@ namespace needleplan
 
     Arc FirstArcFamily::arcAt(double alpha) const
     {
-        const Eigen::Vector3d r = refDir_ * std::cos(alpha) + sideDir_ * std::sin(alpha);
+        return arcAt(std::cos(alpha), std::sin(alpha));
+    }
+
+    Arc FirstArcFamily::arcAt(double cosAlpha, double sinAlpha) const
+    {
+        const Eigen::Vector3d r = refDir_ * cosAlpha + sideDir_ * sinAlpha;
         Arc arc;
         arc.radius = radius_;
         arc.angle = arcAngle_;

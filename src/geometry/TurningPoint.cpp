@@ -2,9 +2,12 @@
 
 #include "needleplan/geometry/Angles.h"
 
+#include "TurningPointCandidates.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace needleplan
 {
@@ -70,48 +73,108 @@ namespace needleplan
 
     TurningPoints findTurningPoints(const Arc &arc, const Eigen::Vector3d &target)
     {
-        // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x) and
-        // u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with K = |T - C|^2 + R^2.
-        // g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2), which reduces to
-        //   A0 - B0 cos u = 0,  A0 = K (K - 4 R^2) + 4 R^2 rho^2,  B0 = 4 R rho (K - 2 R^2).
-        const double r = arc.radius;
-        const Eigen::Vector3d rel = target - arc.center;
-        const double x = rel.dot(arc.e1);
-        const double y = rel.dot(arc.e2);
-        const double rho2 = x * x + y * y;
-        const double rho = std::sqrt(rho2);
-        const double k = rel.squaredNorm() + r * r;
-        const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
-        const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
-        const double scale = k * k;
-
+        std::array<double, 2> s{};
+        const std::size_t count = detail::turningPointCandidates(arc, target, s);
         TurningPoints out;
-        if (std::abs(b0) <= kCoefficientTolerance * scale)
-        {
-            // g does not depend on s: either no point works or (target on this very circle)
-            // every point does; then only the ends are reported.
-            if (std::abs(a0) <= kCoefficientTolerance * scale)
-            {
-                addAt(arc, 0.0, target, out);
-                if (arc.angle > 0.0)
-                    addAt(arc, arc.angle, target, out);
-            }
-            return out;
-        }
-        const double cosU = a0 / b0;
-        if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
-            return out;
-        const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
-        const double psi = std::atan2(y, x);
-        double roots[2] = {onArcParameter(psi - delta, arc.angle), onArcParameter(psi + delta, arc.angle)};
-        const bool single = delta == 0.0 || delta == kPi;
-        if (single)
-            roots[1] = -1.0;
-        if (roots[0] > roots[1] && roots[1] >= 0.0)
-            std::swap(roots[0], roots[1]);
-        for (double s : roots)
-            if (s >= 0.0)
-                addAt(arc, s, target, out);
+        for (std::size_t k = 0; k < count; ++k)
+            addAt(arc, s[k], target, out);
         return out;
     }
+
+    namespace detail
+    {
+        namespace
+        {
+            /** Both turning-point candidates, by the closed form; with \e screen, targets
+                whose two roots lie off the arc by far more than round-off are ruled out first,
+                without acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN). */
+            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s,
+                                   bool screen, bool filter, double endCos, double endSin)
+            {
+                // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x)
+                // and u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with
+                // K = |T - C|^2 + R^2. g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2),
+                // which reduces to A0 - B0 cos u = 0, A0 = K (K - 4 R^2) + 4 R^2 rho^2,
+                // B0 = 4 R rho (K - 2 R^2).
+                const double r = arc.radius;
+                const Eigen::Vector3d rel = target - arc.center;
+                const double x = rel.dot(arc.e1);
+                const double y = rel.dot(arc.e2);
+                if (filter)
+                {
+                    // mayReach(arc, target), from the same x and y (ReachabilityTori.cpp).
+                    const double slack = 4.0 * (1e-12 * r) * r;
+                    const double lhs = rel.squaredNorm() - 3.0 * r * r - slack;
+                    if (!(lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y)))
+                        return 0;
+                }
+                const double rho2 = x * x + y * y;
+                const double rho = std::sqrt(rho2);
+                const double k = rel.squaredNorm() + r * r;
+                const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
+                const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
+                const double scale = k * k;
+
+                std::size_t count = 0;
+                if (std::abs(b0) <= kCoefficientTolerance * scale)
+                {
+                    // g does not depend on s: either no point works or (target on this very
+                    // circle) every point does; then only the ends are reported.
+                    if (std::abs(a0) <= kCoefficientTolerance * scale)
+                    {
+                        s[count++] = 0.0;
+                        if (arc.angle > 0.0)
+                            s[count++] = arc.angle;
+                    }
+                    return count;
+                }
+                const double cosU = a0 / b0;
+                if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
+                    return 0;
+                if (screen && arc.angle <= kPi)
+                {
+                    // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of
+                    // products; off by ~1e-15, against the margin 1e-9. With angle <= pi a root
+                    // whose sine is below -1e-9 is beyond the end tolerances (1e-12) of
+                    // onArcParameter, and so is one more than 1e-9 past the end direction.
+                    constexpr double kMargin = 1e-9;
+                    const double c = std::clamp(cosU, -1.0, 1.0);
+                    const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
+                    const double cp = x / rho, sp = y / rho;
+                    const double cosRoot[2] = {cp * c + sp * sd, cp * c - sp * sd};
+                    const double sinRoot[2] = {sp * c - cp * sd, sp * c + cp * sd};
+                    const bool endKnown = endCos == endCos && arc.angle < kPi - 1e-3;
+                    bool off = true;
+                    for (int i = 0; i < 2 && off; ++i)
+                        off = sinRoot[i] < -kMargin || (endKnown && endCos * sinRoot[i] - endSin * cosRoot[i] > kMargin);
+                    if (off)
+                        return 0;
+                }
+                const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
+                const double psi = std::atan2(y, x);
+                double roots[2] = {onArcParameter(psi - delta, arc.angle), onArcParameter(psi + delta, arc.angle)};
+                const bool single = delta == 0.0 || delta == kPi;
+                if (single)
+                    roots[1] = -1.0;
+                if (roots[0] > roots[1] && roots[1] >= 0.0)
+                    std::swap(roots[0], roots[1]);
+                for (double root : roots)
+                    if (root >= 0.0)
+                        s[count++] = root;
+                return count;
+            }
+        }  // namespace
+
+        std::size_t turningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s)
+        {
+            constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+            return candidates(arc, target, s, false, false, kUnknown, kUnknown);
+        }
+
+        std::size_t screenedTurningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, bool filter,
+                                                   double endCos, double endSin, std::array<double, 2> &s)
+        {
+            return candidates(arc, target, s, true, filter, endCos, endSin);
+        }
+    }  // namespace detail
 }  // namespace needleplan

@@ -31,6 +31,9 @@ namespace needleplan
         }
         /** \brief The arc at rotation \e alpha (radians). Requires exists(). */
         Arc arcAt(double alpha) const;
+        /** \brief arcAt(alpha) from std::cos(alpha) and std::sin(alpha), for callers that
+            reuse them across families; the same arc, bit for bit. */
+        Arc arcAt(double cosAlpha, double sinAlpha) const;
         /** \brief Forward angle of every arc of the family, 2 asin(d / 2R). */
         double arcAngle() const
         {

@@ -1,0 +1,28 @@
+#ifndef NEEDLEPLAN_SRC_GEOMETRY_TURNING_POINT_CANDIDATES_H
+#define NEEDLEPLAN_SRC_GEOMETRY_TURNING_POINT_CANDIDATES_H
+
+// Internal to the library: the root finding of findTurningPoints() without building the
+// turning points, for searches that need only some of them. Not installed.
+
+#include "needleplan/geometry/Arc.h"
+
+#include <array>
+#include <cstddef>
+
+namespace needleplan::detail
+{
+    /** The parameters s, in increasing order, at which findTurningPoints(arc, target)
+        evaluates turningPointAt() (at most two; it keeps those where turningPointAt succeeds).
+        Returns how many were written to \e s. */
+    std::size_t turningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s);
+
+    /** turningPointCandidates(), the same doubles, for searches that try many arcs in vain:
+        none when \e filter and mayReach(arc, target) is false, and none, found without acos or
+        atan2, when both roots of the closed form lie clearly off the arc. \e endCos and
+        \e endSin are the cosine and sine of arc.angle, or NaN if the caller does not have them
+        (then only the roots on the circle's far half are ruled out). */
+    std::size_t screenedTurningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, bool filter,
+                                               double endCos, double endSin, std::array<double, 2> &s);
+}  // namespace needleplan::detail
+
+#endif
