@@ -7,7 +7,12 @@
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/search/RemainingDamageBound.h"
 
+#include "../geometry/TurningPointCandidates.h"
+
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
 
 namespace needleplan::detail
 {
@@ -56,6 +61,63 @@ namespace needleplan::detail
         bool withinLength(double cost, const SearchLimits &limits)
         {
             return !limits.maxLength || cost <= *limits.maxLength;
+        }
+
+        /** turningPointAt(arc, s, target, out) by the very same operations, with the sine and
+            cosine of \e s computed once (Arc::pointAt(), headingAt() and bevelAt() spelled out),
+            and the cosine and sine of the new arc's angle for the screen of its own turning
+            points. */
+        bool fastTurningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out,
+                                double &endCos, double &endSin, double &cosS, double &sinS)
+        {
+            const double c = std::cos(s);
+            const double sn = std::sin(s);
+            const double r = arc.radius;
+            const Eigen::Vector3d point = arc.center + arc.radius * (arc.e1 * c + arc.e2 * sn);
+            const Eigen::Vector3d heading = -arc.e1 * sn + arc.e2 * c;
+            const Eigen::Vector3d d = target - point;
+            const double a = d.dot(heading);
+            const Eigen::Vector3d across = d - a * heading;
+            const double b = across.norm();
+            if (!(b > 1e-14 * std::max(d.norm(), r)))
+                return false;
+            const Eigen::Vector3d m = across / b;
+            const Eigen::Vector3d bevel = -(arc.e1 * c + arc.e2 * sn);
+            out.s = s;
+            out.next.radius = r;
+            out.next.center = point + r * m;
+            out.next.e1 = -m;
+            out.next.e2 = heading;
+            out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
+            out.spin = signedAngle(bevel, m, heading);
+            const double h = std::hypot(a, r - b);
+            out.residual = std::abs(h - r);
+            endCos = (r - b) / h;
+            endSin = a / h;
+            cosS = c;
+            sinS = sn;
+            return true;
+        }
+
+        /** The forward angle and residual turningPointAt(arc, s, target) gives its new arc, by
+            the very same operations, without the new arc's frame and spin; false where
+            turningPointAt() fails. */
+        bool turningAngleAt(const Arc &arc, double s, const Eigen::Vector3d &target, double &angle, double &residual)
+        {
+            const double c = std::cos(s);
+            const double sn = std::sin(s);
+            const double r = arc.radius;
+            const Eigen::Vector3d point = arc.center + arc.radius * (arc.e1 * c + arc.e2 * sn);
+            const Eigen::Vector3d heading = -arc.e1 * sn + arc.e2 * c;
+            const Eigen::Vector3d d = target - point;
+            const double a = d.dot(heading);
+            const Eigen::Vector3d across = d - a * heading;
+            const double b = across.norm();
+            if (!(b > 1e-14 * std::max(d.norm(), r)))
+                return false;
+            angle = wrapToTwoPi(std::atan2(a, r - b));
+            residual = std::abs(std::hypot(a, r - b) - r);
+            return true;
         }
     }  // namespace
 
@@ -410,6 +472,138 @@ namespace needleplan::detail
             on = tree[on].branchFrom;
             ++spinsBack;
         }
+    }
+
+    bool ChainGrowth::familyRoot(const FirstArcFamily &family, int first, double alpha, double cosAlpha,
+                                 double sinAlpha, double endCos, double endSin, int next, CandidateTree::Node &root,
+                                 std::array<double, 2> &params, std::size_t &count) const
+    {
+        const Arc arc = family.arcAt(cosAlpha, sinAlpha);
+        if (!isAllowedFirstArc(arc))
+            return false;
+        count = screenedTurningPointCandidates(arc, targets_[std::size_t(next)], settings_.reachabilityFilter,
+                                               endCos, endSin, params);
+        root.arc = arc;
+        root.target = first;
+        root.cost = arc.length();
+        root.rotation = alpha;
+        root.endCos = endCos;
+        root.endSin = endSin;
+        return true;
+    }
+
+    void ChainGrowth::addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                                      const std::array<double, 2> *first, std::size_t firstCount) const
+    {
+        // addChildren() without intermediate turns, step for step.
+        const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        const SearchLimits &limits = settings_.limits;
+        int on = node;
+        unsigned spinsBack = 0;
+        double upTo = tree[node].arc.angle;
+        double upToCos = tree[node].endCos, upToSin = tree[node].endSin;
+        while (on >= 0)
+        {
+            Arc reachable = tree[on].arc;
+            reachable.angle = upTo;
+            std::array<double, 2> params{};
+            const std::size_t count =
+                first != nullptr && on == node
+                    ? (params = *first, firstCount)
+                    : screenedTurningPointCandidates(reachable, point, settings_.reachabilityFilter, upToCos, upToSin,
+                                                     params);
+            for (std::size_t k = 0; k < count; ++k)
+            {
+                TurningPoint tp;
+                double endCos = 0.0, endSin = 0.0, cosS = 0.0, sinS = 0.0;
+                if (!fastTurningPointAt(reachable, params[k], point, tp, endCos, endSin, cosS, sinS))
+                    continue;
+                const double cost = tree[node].cost + tp.next.length();
+                if (tp.residual > limit::kTurningPointResidual * radius_ || !allowedForwardAngle(tp.next) ||
+                    !withinArcLimits(tp.next, limits) || !withinLength(cost, limits))
+                    continue;
+                CandidateTree::Node child = nodeFrom(tree, node, on, tp, target);
+                child.spins = tree[node].spins + spinsBack + 1;
+                child.pattern = tree[node].pattern && on == node;
+                child.endCos = endCos;
+                child.endSin = endSin;
+                child.turnCos = cosS;
+                child.turnSin = sinS;
+                added.push_back(tree.add(child));
+            }
+            if (!settings_.treeOfArcs)
+                break;
+            upTo = tree[on].turnParam;
+            upToCos = tree[on].turnCos;
+            upToSin = tree[on].turnSin;
+            on = tree[on].branchFrom;
+            ++spinsBack;
+        }
+    }
+
+    void ChainGrowth::lastArcs(const CandidateTree &tree, int node, int target, std::vector<LastArc> &out) const
+    {
+        // addChildrenFast() with only the cost computed.
+        const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        const SearchLimits &limits = settings_.limits;
+        int on = node;
+        unsigned spinsBack = 0;
+        double upTo = tree[node].arc.angle;
+        double upToCos = tree[node].endCos, upToSin = tree[node].endSin;
+        while (on >= 0)
+        {
+            Arc reachable = tree[on].arc;
+            reachable.angle = upTo;
+            std::array<double, 2> params{};
+            const std::size_t count = screenedTurningPointCandidates(reachable, point, settings_.reachabilityFilter,
+                                                                     upToCos, upToSin, params);
+            for (std::size_t k = 0; k < count; ++k)
+            {
+                double angle = 0.0, residual = 0.0;
+                if (!turningAngleAt(reachable, params[k], point, angle, residual))
+                    continue;
+                const double cost = tree[node].cost + reachable.radius * angle;
+                if (residual > limit::kTurningPointResidual * radius_ || !(angle > 0.0 && angle < kPi) ||
+                    (limits.maxArcAngle && angle > *limits.maxArcAngle) || !withinLength(cost, limits))
+                    continue;
+                if (limits.maxZ)
+                {
+                    // The depth needs the arc itself: rare, so built here in full.
+                    TurningPoint tp;
+                    turningPointAt(reachable, params[k], point, tp);
+                    if (!withinArcLimits(tp.next, limits))
+                        continue;
+                }
+                LastArc arc;
+                arc.cost = cost;
+                arc.node = node;
+                arc.on = on;
+                arc.turnParam = params[k];
+                arc.spins = tree[node].spins + spinsBack + 1;
+                arc.pattern = tree[node].pattern && on == node;
+                out.push_back(arc);
+            }
+            if (!settings_.treeOfArcs)
+                break;
+            upTo = tree[on].turnParam;
+            upToCos = tree[on].turnCos;
+            upToSin = tree[on].turnSin;
+            on = tree[on].branchFrom;
+            ++spinsBack;
+        }
+    }
+
+    int ChainGrowth::addLastArc(CandidateTree &tree, LastArc &arc, int target) const
+    {
+        if (arc.added >= 0)
+            return arc.added;
+        TurningPoint tp;
+        turningPointAt(tree[arc.on].arc, arc.turnParam, targets_[std::size_t(target)], tp);
+        CandidateTree::Node child = nodeFrom(tree, arc.node, arc.on, tp, target);
+        child.spins = arc.spins;
+        child.pattern = arc.pattern;
+        arc.added = tree.add(child);
+        return arc.added;
     }
 
     void ChainGrowth::addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable,

@@ -5,6 +5,7 @@
 // may grow. Not installed.
 
 #include "needleplan/geometry/CsPath.h"
+#include "needleplan/geometry/FirstArcFamily.h"
 #include "needleplan/geometry/Shapes.h"
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/plan/InsertionChain.h"
@@ -12,6 +13,9 @@
 #include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace needleplan::detail
@@ -20,6 +24,7 @@ namespace needleplan::detail
         an arc of its parent's chain (or at the port, for a root). */
     struct CandidateTree
     {
+        static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
         struct Node
         {
             Arc arc;
@@ -34,6 +39,9 @@ namespace needleplan::detail
             unsigned spins{0};      // spin steps of the plan up to this arc, spins back included
             bool pattern{true};     // every arc so far starts on the arc before it
             signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
+            // The streamlined enumeration's screen: cos and sin of arc.angle and of turnParam
+            // (NaN where unknown, as on the nodes of the plain enumeration).
+            double endCos{kUnknown}, endSin{kUnknown}, turnCos{kUnknown}, turnSin{kUnknown};
         };
         std::vector<Node> nodes;
 
@@ -99,6 +107,45 @@ namespace needleplan::detail
         double remainingBound(const CandidateTree &tree, int node) const;
         /** True if the chain ending at \e node keeps to the spin limit. */
         bool withinSpinLimit(const CandidateTree &tree, int node) const;
+
+        /** True if the streamlined enumeration (SearchSettings::fastEnumeration) applies:
+            constant curvature, no template heading, no intermediate turns. */
+        bool hasFastEnumeration() const
+        {
+            return !bounded() && !settings_.entryHeading && settings_.maxIntermediateTurns == 0;
+        }
+        /** addRoots()' first arc of \e family at the rotation with cosine \e cosAlpha and sine
+            \e sinAlpha, if addRoots() would add it, and its turning points for target \e next
+            (at most two, in \e params; their number in \e count). \e endCos, \e endSin: the
+            cosine and sine of the family's arc angle. */
+        bool familyRoot(const FirstArcFamily &family, int first, double alpha, double cosAlpha, double sinAlpha,
+                        double endCos, double endSin, int next, CandidateTree::Node &root,
+                        std::array<double, 2> &params, std::size_t &count) const;
+        /** addChildren() for hasFastEnumeration(): the same nodes in the same order, bit for bit,
+            with the turning points screened before their inverse trigonometry and each point's
+            sine and cosine computed once. With \e first, the turning points on the node's own
+            arc are those given (\e firstCount of them), as familyRoot() found them. */
+        void addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                             const std::array<double, 2> *first = nullptr, std::size_t firstCount = 0) const;
+
+        /** A chain's last arc known by its cost alone: what addChildren() would add, without
+            the arc's frame and spin, which only the chains that could win need. */
+        struct LastArc
+        {
+            double cost{0.0};  // of the whole chain, exactly as addChildren() computes it
+            int node{-1};      // the chain the arc continues
+            int on{-1};        // the node of the arc it starts on
+            double turnParam{0.0};
+            unsigned spins{0};
+            bool pattern{true};
+            int added{-1};  // its node once addLastArc() has built it
+        };
+        /** The arcs addChildren(tree, node, target) would add, in the same order and with the
+            same costs, appended to \e out without building them (hasFastEnumeration() only). */
+        void lastArcs(const CandidateTree &tree, int node, int target, std::vector<LastArc> &out) const;
+        /** Adds \e arc (from lastArcs() for \e target) to \e tree as addChildren() would have
+            (the same node, bit for bit), once, and returns its node. */
+        int addLastArc(CandidateTree &tree, LastArc &arc, int target) const;
 
         double radius() const
         {

@@ -1,6 +1,7 @@
 #include "needleplan/search/MultiTargetSearch.h"
 
 #include "needleplan/geometry/Angles.h"
+#include "needleplan/geometry/FirstArcFamily.h"
 
 #include "needleplan/search/PortSweep.h"
 
@@ -78,6 +79,11 @@ namespace needleplan
         if (settings_.orderSearch == OrderSearch::Exhaustive)
             orders_ = allOrders(targets_.size());
         rotations_ = rotationSamples(settings_.rotationSamples);
+        for (double alpha : rotations_)
+        {
+            rotationCos_.push_back(std::cos(alpha));
+            rotationSin_.push_back(std::sin(alpha));
+        }
     }
 
     void MultiTargetSearch::grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
@@ -122,6 +128,9 @@ namespace needleplan
     BestChains MultiTargetSearch::bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
                                                  const std::vector<double> &rotations) const
     {
+        if (settings_.fastEnumeration && order.size() > 1 &&
+            detail::ChainGrowth(radius_, targets_, validator_, settings_).hasFastEnumeration())
+            return bestChainsFast(port, order, rotations);
         // Enumerate every chain (closed-form turning points make that as cheap as pruning
         // would), then validate in order of damage: the first valid one is the answer, and
         // arcs of cheaper chains that turned out blocked are never checked twice.
@@ -148,6 +157,114 @@ namespace needleplan
                 found.best = tree.chainOf(leaf, port);
             if (pattern && settings_.alsoPattern)
                 found.pattern = tree.chainOf(leaf, port);
+            if (found.pattern || !settings_.alsoPattern)
+                break;
+        }
+        return found;
+    }
+
+    BestChains MultiTargetSearch::bestChainsFast(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                                 const std::vector<double> &rotations) const
+    {
+        // bestChainsOver() ranks every chain by (cost, place in the enumeration) and takes the
+        // first valid one. Here the chains up to the last target are built as there (by the
+        // streamlined kernels, the same nodes), the last arcs only costed, and the ranking is
+        // by (cost, parent's place, place among the parent's arcs): the enumeration's order. A
+        // first arc without a chain to the end leaves nothing behind.
+        using LastArc = detail::ChainGrowth::LastArc;
+        struct Ranked
+        {
+            LastArc arc;
+            int parent;  // place of the parent (the chain up to the last target but one)
+            int place;   // among that parent's last arcs
+        };
+        // Reused across calls: no allocation once the first ports have sized them.
+        struct Scratch
+        {
+            detail::CandidateTree tree;
+            std::vector<int> stack;
+            std::vector<LastArc> arcs;
+            std::vector<Ranked> ranked;
+        };
+        thread_local Scratch scratch;
+        detail::CandidateTree &tree = scratch.tree;
+        std::vector<int> &stack = scratch.stack;
+        std::vector<LastArc> &arcs = scratch.arcs;
+        std::vector<Ranked> &ranked = scratch.ranked;
+        tree.nodes.clear();
+        stack.clear();
+        ranked.clear();
+
+        const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
+        const int last = order.back();
+        const Eigen::Vector3d &target = targets_[std::size_t(order[0])];
+        const FirstArcFamily family = order.size() > 1
+                                          ? FirstArcFamily(port, target, radius_, targets_[std::size_t(order[1])])
+                                          : FirstArcFamily(port, target, radius_);
+        if (!family.exists())
+            return {};
+        const bool cached = &rotations == &rotations_;
+        const double endCos = std::cos(family.arcAngle()), endSin = std::sin(family.arcAngle());
+        int parents = 0;
+        // Depth-first as grow(), down to the chains that reach all targets but the last; a root
+        // comes with its turning points for the second target.
+        std::array<double, 2> rootParams{};
+        std::size_t rootCount = 0;
+        auto descend = [&](auto &self, int node, std::size_t depth) -> void {
+            if (depth + 2 == order.size())
+            {
+                arcs.clear();
+                growth.lastArcs(tree, node, last, arcs);
+                for (std::size_t a = 0; a < arcs.size(); ++a)
+                    ranked.push_back({arcs[a], parents, int(a)});
+                ++parents;
+                return;
+            }
+            const std::size_t from = stack.size();
+            if (depth == 0)
+                growth.addChildrenFast(tree, node, order[1], stack, &rootParams, rootCount);
+            else
+                growth.addChildrenFast(tree, node, order[depth + 1], stack);
+            const std::size_t to = stack.size();
+            for (std::size_t i = from; i < to; ++i)
+                self(self, stack[i], depth + 1);
+            stack.resize(from);
+        };
+        detail::CandidateTree::Node root;
+        for (std::size_t k = 0; k < rotations.size(); ++k)
+        {
+            const double alpha = rotations[k];
+            const double c = cached ? rotationCos_[k] : std::cos(alpha);
+            const double s = cached ? rotationSin_[k] : std::sin(alpha);
+            if (!growth.familyRoot(family, order[0], alpha, c, s, endCos, endSin, order[1], root, rootParams,
+                                   rootCount) ||
+                rootCount == 0)
+                continue;  // with no turning point for the second target no chain goes on
+            const std::size_t mark = tree.nodes.size(), before = ranked.size();
+            descend(descend, tree.add(root), 0);
+            if (ranked.size() == before)
+                tree.nodes.resize(mark);  // no chain reaches the last target: nothing refers to these
+        }
+
+        std::sort(ranked.begin(), ranked.end(), [](const Ranked &a, const Ranked &b) {
+            return a.arc.cost < b.arc.cost ||
+                   (a.arc.cost == b.arc.cost && (a.parent < b.parent || (a.parent == b.parent && a.place < b.place)));
+        });
+        // As bestChainsOver(): the first valid chain in rank order wins.
+        BestChains found;
+        for (Ranked &leaf : ranked)
+        {
+            const bool pattern = !found.pattern && leaf.arc.pattern;
+            if ((found.best && !pattern) ||
+                (settings_.limits.maxSpins && leaf.arc.spins > *settings_.limits.maxSpins))
+                continue;
+            const int node = growth.addLastArc(tree, leaf.arc, last);
+            if (!growth.isChainValid(tree, node))
+                continue;
+            if (!found.best)
+                found.best = tree.chainOf(node, port);
+            if (pattern && settings_.alsoPattern)
+                found.pattern = tree.chainOf(node, port);
             if (found.pattern || !settings_.alsoPattern)
                 break;
         }

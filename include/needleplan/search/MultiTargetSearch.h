@@ -114,6 +114,9 @@ namespace needleplan
     private:
         BestChains bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
                                   const std::vector<double> &rotations) const;
+        /** bestChainsOver() by SearchSettings::fastEnumeration: the same answer, bit for bit. */
+        BestChains bestChainsFast(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                    const std::vector<double> &rotations) const;
         /** Adds every chain continuing from \e node (the arc reaching order[depth]) to \e tree
             and the complete ones to \e leaves. */
         void grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
@@ -129,6 +132,7 @@ namespace needleplan
         SearchSettings settings_;
         std::vector<std::vector<int>> orders_;
         std::vector<double> rotations_;
+        std::vector<double> rotationCos_, rotationSin_;  // of rotations_
     };
 }  // namespace needleplan
 

@@ -90,6 +90,14 @@ namespace needleplan
         unsigned rotationSamples{defaults::kRotationSamples};
         /** \brief Reject turning-point searches the reachability tori rule out (never changes a result). */
         bool reachabilityFilter{defaults::kReachabilityFilter};
+        /** \brief Enumerate the chains with the streamlined kernels: the sines and cosines of
+            the rotations and of each turning point computed once, turning points ruled out
+            before their inverse trigonometry where both roots lie off the arc, and the last
+            arc of each chain costed before it is built (only the chains that could win are).
+            The same results, bit for bit; false runs the plain enumeration, the reference the
+            tests and map_benchmark compare against. Used with constant curvature, no template
+            heading and no intermediate turns; elsewhere the plain enumeration runs. */
+        bool fastEnumeration{true};
         /** \brief Let each later arc start on any arc the needle can retract to (a tree of
             arcs), not only on the arc just inserted (the paper's pattern). */
         bool treeOfArcs{defaults::kTreeOfArcs};
