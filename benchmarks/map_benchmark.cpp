@@ -1,8 +1,10 @@
 // Times the full damage map of the paper's Example 1 (41 x 41 ports x 6 orders x 271
 // rotations) in the paper's pattern with the reachability pre-filter on and off and with 1 and
 // 2 threads, as a tree of arcs with 1 and 2 threads, and both with bounded curvature
-// (needle.steering "bounded_curvature") on 2 threads, in one run, and prints each time and the
-// ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
+// (needle.steering "bounded_curvature") on 2 threads. Each setting runs twice in the same run:
+// with the plain enumeration of every chain (SearchSettings::fastEnumeration off, the code before
+// the pruning) and with the pruning across rotations, whose maps must be the same bit for bit.
+// Prints each time and the ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/AnalyticArcValidator.h"
@@ -11,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -20,32 +23,53 @@ namespace
 {
     struct Config
     {
+        Config(bool tree_, bool filter_, unsigned threads_, Steering steering_ = Steering::ConstantCurvature)
+          : tree(tree_), filter(filter_), threads(threads_), steering(steering_)
+        {
+        }
         bool tree;
         bool filter;
         unsigned threads;
-        double seconds;
-        SearchResult result;
-        Steering steering{Steering::ConstantCurvature};
+        Steering steering;
+        double seconds[2]{0.0, 0.0};  // plain enumeration, fast
+        SearchResult result[2];
     };
 
     /** Median wall time of \e repeats map computations. */
-    double timeMap(const Problem &problem, Config &config, int repeats)
+    double timeMap(const Problem &problem, const Config &config, bool fast, int repeats, SearchResult &result)
     {
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
         SearchSettings settings = settingsFor(problem, config.threads);
         settings.reachabilityFilter = config.filter;
         settings.treeOfArcs = config.tree;
         settings.steering = config.steering;
+        settings.fastEnumeration = fast;
         const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
         std::vector<double> times;
         for (int r = 0; r < repeats; ++r)
         {
             const auto start = std::chrono::steady_clock::now();
-            config.result = search.run(problem.ports);
+            result = search.run(problem.ports);
             times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         }
         std::sort(times.begin(), times.end());
         return times[times.size() / 2];
+    }
+
+    /** The maps and plans of two runs, bit for bit (doubles compared by their bits: +inf, -0). */
+    bool sameBits(const SearchResult &a, const SearchResult &b)
+    {
+        auto same = [](const std::vector<double> &x, const std::vector<double> &y) {
+            return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+        };
+        if (a.maps.perOrder.size() != b.maps.perOrder.size() || !same(a.maps.minimum, b.maps.minimum) ||
+            a.maps.bestOrder != b.maps.bestOrder || a.bestPort != b.bestPort || a.best.has_value() != b.best.has_value())
+            return false;
+        for (std::size_t o = 0; o < a.maps.perOrder.size(); ++o)
+            if (!same(a.maps.perOrder[o], b.maps.perOrder[o]))
+                return false;
+        return !a.best || (a.best->damage() == b.best->damage() && a.best->rotation == b.best->rotation &&
+                           a.best->order == b.best->order);
     }
 }  // namespace
 
@@ -54,46 +78,54 @@ int main(int argc, char **argv)
     const std::string path = argc > 1 ? argv[1] : NEEDLEPLAN_EXAMPLE1;
     const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
     const Problem problem = readProblemFile(path);
-    std::vector<Config> configs = {{false, true, 1, 0, {}}, {false, false, 1, 0, {}}, {false, true, 2, 0, {}},
-                                   {false, false, 2, 0, {}}, {true, true, 1, 0, {}},  {true, true, 2, 0, {}},
-                                   {false, true, 2, 0, {}, Steering::BoundedCurvature},
-                                   {true, true, 2, 0, {}, Steering::BoundedCurvature}};
+    std::vector<Config> configs = {{false, true, 1},  {false, false, 1}, {false, true, 2},
+                                   {false, false, 2}, {true, true, 1},   {true, true, 2},
+                                   {false, true, 2, Steering::BoundedCurvature},
+                                   {true, true, 2, Steering::BoundedCurvature}};
     const double firstArcs = double(problem.ports.size()) * double(MultiTargetSearch(problem.radius, problem.targets,
                                                                                      nullptr, {}).orders().size()) *
                              double(problem.rotationSamples);
-    std::printf("damage map of %s: %zu ports x %u rotations, %.3g first arcs; median of %d runs\n\n", path.c_str(),
+    std::printf("damage map of %s: %zu ports x %u rotations, %.3g first arcs; median of %d runs\n", path.c_str(),
                 problem.ports.size(), problem.rotationSamples, firstArcs, repeats);
-    std::printf("  %-8s %-18s %-10s %-8s %10s %16s\n", "search", "steering", "pre-filter", "threads", "seconds",
-                "first arcs / s");
+    std::printf("plain: every chain enumerated (fastEnumeration off); fast: the default\n\n");
+    std::printf("  %-8s %-18s %-10s %-8s %10s %10s %9s %10s\n", "search", "steering", "pre-filter", "threads",
+                "plain s", "fast s", "speed-up", "identical");
+    bool identical = true;
     for (Config &c : configs)
     {
-        c.seconds = timeMap(problem, c, repeats);
-        std::printf("  %-8s %-18s %-10s %-8u %10.4f %16.3g\n", c.tree ? "tree" : "pattern", steeringName(c.steering),
-                    c.filter ? "on" : "off", c.threads, c.seconds, firstArcs / c.seconds);
+        // Side by side, so that a load on the machine weighs on both alike.
+        c.seconds[0] = timeMap(problem, c, false, repeats, c.result[0]);
+        c.seconds[1] = timeMap(problem, c, true, repeats, c.result[1]);
+        const bool same = sameBits(c.result[0], c.result[1]);
+        identical = identical && same;
+        std::printf("  %-8s %-18s %-10s %-8u %10.4f %10.4f %8.2fx %10s\n", c.tree ? "tree" : "pattern",
+                    steeringName(c.steering), c.filter ? "on" : "off", c.threads, c.seconds[0], c.seconds[1],
+                    c.seconds[0] / c.seconds[1], same ? "yes" : "NO");
     }
-    bool identical = true;
     for (const Config &c : configs)
     {
         if (c.steering != Steering::ConstantCurvature)
             continue;
-        const Config &same = c.tree ? configs[4] : configs[0];
-        identical = identical && c.result.maps.minimum == same.result.maps.minimum &&
-                    c.result.maps.perOrder == same.result.maps.perOrder;
+        const Config &first = c.tree ? configs[4] : configs[0];
+        identical = identical && sameBits(c.result[1], first.result[1]);
     }
-    std::printf("\nratios (same run):\n");
-    std::printf("  pre-filter speed-up, 1 thread : %.2fx (off / on)\n", configs[1].seconds / configs[0].seconds);
-    std::printf("  pre-filter speed-up, 2 threads: %.2fx (off / on)\n", configs[3].seconds / configs[2].seconds);
-    std::printf("  2-thread speed-up, filter on  : %.2fx (1 / 2 threads)\n", configs[0].seconds / configs[2].seconds);
-    std::printf("  2-thread speed-up, filter off : %.2fx (1 / 2 threads)\n", configs[1].seconds / configs[3].seconds);
-    std::printf("  tree / pattern time, 2 threads: %.2fx\n", configs[5].seconds / configs[2].seconds);
-    std::printf("  bounded / constant curvature, pattern, 2 threads: %.2fx\n", configs[6].seconds / configs[2].seconds);
-    std::printf("  bounded / constant curvature, tree, 2 threads   : %.2fx\n", configs[7].seconds / configs[5].seconds);
-    std::printf("  maps identical within a search: %s\n", identical ? "yes" : "NO");
-    if (configs[0].result.best && configs[4].result.best)
-        std::printf("  optimum tissue damage         : %.6f (pattern), %.6f (tree)\n", configs[0].result.best->damage(),
-                    configs[4].result.best->damage());
-    if (configs[6].result.best && configs[7].result.best)
-        std::printf("  with bounded curvature        : %.6f (pattern), %.6f (tree)\n", configs[6].result.best->damage(),
-                    configs[7].result.best->damage());
+    auto ratio = [&](std::size_t a, std::size_t b, int k) { return configs[a].seconds[k] / configs[b].seconds[k]; };
+    std::printf("\nratios (same run; plain, fast):\n");
+    std::printf("  pre-filter speed-up, 1 thread : %.2fx, %.2fx (off / on)\n", ratio(1, 0, 0), ratio(1, 0, 1));
+    std::printf("  pre-filter speed-up, 2 threads: %.2fx, %.2fx (off / on)\n", ratio(3, 2, 0), ratio(3, 2, 1));
+    std::printf("  2-thread speed-up, filter on  : %.2fx, %.2fx (1 / 2 threads)\n", ratio(0, 2, 0), ratio(0, 2, 1));
+    std::printf("  2-thread speed-up, filter off : %.2fx, %.2fx (1 / 2 threads)\n", ratio(1, 3, 0), ratio(1, 3, 1));
+    std::printf("  tree / pattern time, 2 threads: %.2fx, %.2fx\n", ratio(5, 2, 0), ratio(5, 2, 1));
+    std::printf("  bounded / constant curvature, pattern, 2 threads: %.2fx, %.2fx\n", ratio(6, 2, 0), ratio(6, 2, 1));
+    std::printf("  bounded / constant curvature, tree, 2 threads   : %.2fx, %.2fx\n", ratio(7, 5, 0), ratio(7, 5, 1));
+    std::printf("  maps identical (plain and fast, and within a search): %s\n", identical ? "yes" : "NO");
+    const SearchResult &pattern = configs[0].result[1], &tree = configs[4].result[1];
+    if (pattern.best && tree.best)
+        std::printf("  optimum tissue damage         : %.6f (pattern), %.6f (tree)\n", pattern.best->damage(),
+                    tree.best->damage());
+    const SearchResult &boundedPattern = configs[6].result[1], &boundedTree = configs[7].result[1];
+    if (boundedPattern.best && boundedTree.best)
+        std::printf("  with bounded curvature        : %.6f (pattern), %.6f (tree)\n", boundedPattern.best->damage(),
+                    boundedTree.best->damage());
     return identical ? 0 : 1;
 }
