@@ -20,9 +20,21 @@ namespace needleplan
 
         /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
             at both ends); returns a negative value otherwise. */
-        double onArcParameter(double s, double angle)
+        /** wrapToTwoPi(a), the same double, without fmod where it would return \e a itself. */
+        double quickWrapToTwoPi(double a)
         {
-            const double w = wrapToTwoPi(s);
+            // fmod(a, 2 pi) is exact and returns a itself when |a| < 2 pi.
+            if (!(std::abs(a) < 2.0 * kPi))
+                return wrapToTwoPi(a);
+            if (!(a < 0.0))
+                return a;
+            const double w = a + 2.0 * kPi;
+            return w >= 2.0 * kPi ? 0.0 : w;
+        }
+
+        double onArcParameter(double s, double angle, bool quick = false)
+        {
+            const double w = quick ? quickWrapToTwoPi(s) : wrapToTwoPi(s);
             if (w <= angle)
                 return w;
             if (w <= angle + kEndTolerance)
@@ -128,6 +140,9 @@ namespace needleplan
                     }
                     return count;
                 }
+                // Screened: a clear miss needs no division (it would give |cosU| > 1.0099).
+                if (screen && std::abs(a0) > 1.01 * std::abs(b0))
+                    return 0;
                 const double cosU = a0 / b0;
                 if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
                     return 0;
@@ -140,19 +155,21 @@ namespace needleplan
                     constexpr double kMargin = 1e-9;
                     const double c = std::clamp(cosU, -1.0, 1.0);
                     const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
-                    const double cp = x / rho, sp = y / rho;
-                    const double cosRoot[2] = {cp * c + sp * sd, cp * c - sp * sd};
-                    const double sinRoot[2] = {sp * c - cp * sd, sp * c + cp * sd};
+                    // Scaled by rho: the signs need no division.
+                    const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
+                    const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
                     const bool endKnown = endCos == endCos && arc.angle < kPi - 1e-3;
+                    const double margin = kMargin * rho;
                     bool off = true;
                     for (int i = 0; i < 2 && off; ++i)
-                        off = sinRoot[i] < -kMargin || (endKnown && endCos * sinRoot[i] - endSin * cosRoot[i] > kMargin);
+                        off = sinRoot[i] < -margin || (endKnown && endCos * sinRoot[i] - endSin * cosRoot[i] > margin);
                     if (off)
                         return 0;
                 }
                 const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
                 const double psi = std::atan2(y, x);
-                double roots[2] = {onArcParameter(psi - delta, arc.angle), onArcParameter(psi + delta, arc.angle)};
+                double roots[2] = {onArcParameter(psi - delta, arc.angle, screen),
+                                   onArcParameter(psi + delta, arc.angle, screen)};
                 const bool single = delta == 0.0 || delta == kPi;
                 if (single)
                     roots[1] = -1.0;

@@ -63,10 +63,22 @@ namespace needleplan::detail
             return !limits.maxLength || cost <= *limits.maxLength;
         }
 
-        /** turningPointAt(arc, s, target, out) by the very same operations, with the sine and
-            cosine of \e s computed once (Arc::pointAt(), headingAt() and bevelAt() spelled out),
-            and the cosine and sine of the new arc's angle for the screen of its own turning
-            points. */
+        /** wrapToTwoPi(a), the same double, without fmod where it would return \e a itself. */
+        double wrapTwoPi(double a)
+        {
+            // fmod(a, 2 pi) is exact and returns a itself when |a| < 2 pi.
+            if (!(std::abs(a) < 2.0 * kPi))
+                return wrapToTwoPi(a);
+            if (!(a < 0.0))
+                return a;
+            const double w = a + 2.0 * kPi;
+            return w >= 2.0 * kPi ? 0.0 : w;
+        }
+
+        /** turningPointAt(arc, s, target, out) by the very same operations but the spin, which is
+            left unknown, with the sine and cosine of \e s computed once (Arc::pointAt() and
+            headingAt() spelled out), and the cosine and sine of the new arc's angle for the
+            screen of its own turning points. */
         bool fastTurningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out,
                                 double &endCos, double &endSin, double &cosS, double &sinS)
         {
@@ -82,14 +94,13 @@ namespace needleplan::detail
             if (!(b > 1e-14 * std::max(d.norm(), r)))
                 return false;
             const Eigen::Vector3d m = across / b;
-            const Eigen::Vector3d bevel = -(arc.e1 * c + arc.e2 * sn);
             out.s = s;
             out.next.radius = r;
             out.next.center = point + r * m;
             out.next.e1 = -m;
             out.next.e2 = heading;
-            out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
-            out.spin = signedAngle(bevel, m, heading);
+            out.next.angle = wrapTwoPi(std::atan2(a, r - b));
+            out.spin = CandidateTree::kUnknown;  // only a winning chain needs it: completeSpins()
             const double h = std::hypot(a, r - b);
             out.residual = std::abs(h - r);
             endCos = (r - b) / h;
@@ -115,7 +126,7 @@ namespace needleplan::detail
             const double b = across.norm();
             if (!(b > 1e-14 * std::max(d.norm(), r)))
                 return false;
-            angle = wrapToTwoPi(std::atan2(a, r - b));
+            angle = wrapTwoPi(std::atan2(a, r - b));
             residual = std::abs(std::hypot(a, r - b) - r);
             return true;
         }
@@ -590,6 +601,19 @@ namespace needleplan::detail
             upToSin = tree[on].turnSin;
             on = tree[on].branchFrom;
             ++spinsBack;
+        }
+    }
+
+    void ChainGrowth::completeSpins(CandidateTree &tree, int node) const
+    {
+        for (int n = node; n >= 0; n = tree[n].parent)
+        {
+            CandidateTree::Node &arc = tree[n];
+            if (arc.branchFrom < 0 || arc.spin == arc.spin)
+                continue;
+            TurningPoint tp;
+            turningPointAt(tree[arc.branchFrom].arc, arc.turnParam, targets_[std::size_t(arc.target)], tp);
+            arc.spin = tp.spin;
         }
     }
 

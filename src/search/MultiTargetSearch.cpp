@@ -261,6 +261,7 @@ namespace needleplan
             const int node = growth.addLastArc(tree, leaf.arc, last);
             if (!growth.isChainValid(tree, node))
                 continue;
+            growth.completeSpins(tree, node);
             if (!found.best)
                 found.best = tree.chainOf(node, port);
             if (pattern && settings_.alsoPattern)
