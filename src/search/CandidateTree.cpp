@@ -487,7 +487,7 @@ namespace needleplan::detail
 
     bool ChainGrowth::familyRoot(const FirstArcFamily &family, int first, double alpha, double cosAlpha,
                                  double sinAlpha, double endCos, double endSin, int next, CandidateTree::Node &root,
-                                 std::array<double, 2> &params, std::size_t &count) const
+                                 CandidateTree::Ends &ends, std::array<double, 2> &params, std::size_t &count) const
     {
         const Arc arc = family.arcAt(cosAlpha, sinAlpha);
         if (!isAllowedFirstArc(arc))
@@ -498,8 +498,8 @@ namespace needleplan::detail
         root.target = first;
         root.cost = arc.length();
         root.rotation = alpha;
-        root.endCos = endCos;
-        root.endSin = endSin;
+        ends.endCos = endCos;
+        ends.endSin = endSin;
         return true;
     }
 
@@ -512,7 +512,7 @@ namespace needleplan::detail
         int on = node;
         unsigned spinsBack = 0;
         double upTo = tree[node].arc.angle;
-        double upToCos = tree[node].endCos, upToSin = tree[node].endSin;
+        double upToCos = tree.endsOf(node).endCos, upToSin = tree.endsOf(node).endSin;
         while (on >= 0)
         {
             Arc reachable = tree[on].arc;
@@ -536,17 +536,13 @@ namespace needleplan::detail
                 CandidateTree::Node child = nodeFrom(tree, node, on, tp, target);
                 child.spins = tree[node].spins + spinsBack + 1;
                 child.pattern = tree[node].pattern && on == node;
-                child.endCos = endCos;
-                child.endSin = endSin;
-                child.turnCos = cosS;
-                child.turnSin = sinS;
-                added.push_back(tree.add(child));
+                added.push_back(tree.add(child, {endCos, endSin, cosS, sinS}));
             }
             if (!settings_.treeOfArcs)
                 break;
             upTo = tree[on].turnParam;
-            upToCos = tree[on].turnCos;
-            upToSin = tree[on].turnSin;
+            upToCos = tree.endsOf(on).turnCos;
+            upToSin = tree.endsOf(on).turnSin;
             on = tree[on].branchFrom;
             ++spinsBack;
         }
@@ -560,7 +556,7 @@ namespace needleplan::detail
         int on = node;
         unsigned spinsBack = 0;
         double upTo = tree[node].arc.angle;
-        double upToCos = tree[node].endCos, upToSin = tree[node].endSin;
+        double upToCos = tree.endsOf(node).endCos, upToSin = tree.endsOf(node).endSin;
         while (on >= 0)
         {
             Arc reachable = tree[on].arc;
@@ -597,8 +593,8 @@ namespace needleplan::detail
             if (!settings_.treeOfArcs)
                 break;
             upTo = tree[on].turnParam;
-            upToCos = tree[on].turnCos;
-            upToSin = tree[on].turnSin;
+            upToCos = tree.endsOf(on).turnCos;
+            upToSin = tree.endsOf(on).turnSin;
             on = tree[on].branchFrom;
             ++spinsBack;
         }

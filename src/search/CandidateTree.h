@@ -13,6 +13,7 @@
 #include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <limits>
@@ -39,16 +40,38 @@ namespace needleplan::detail
             unsigned spins{0};      // spin steps of the plan up to this arc, spins back included
             bool pattern{true};     // every arc so far starts on the arc before it
             signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
-            // The streamlined enumeration's screen: cos and sin of arc.angle and of turnParam
-            // (NaN where unknown, as on the nodes of the plain enumeration).
-            double endCos{kUnknown}, endSin{kUnknown}, turnCos{kUnknown}, turnSin{kUnknown};
         };
         std::vector<Node> nodes;
+        /** The fast enumeration's screen of a node's turning points: the cosine and sine of its
+            arc's angle and of its turnParam (NaN where unknown). */
+        struct Ends
+        {
+            double endCos{kUnknown}, endSin{kUnknown}, turnCos{kUnknown}, turnSin{kUnknown};
+        };
+        /** ends[n] for the nodes the fast enumeration added (a side table, so that the plain
+            enumeration's nodes stay as they were); may be shorter than nodes. */
+        std::vector<Ends> ends;
 
         int add(Node node)
         {
             nodes.push_back(std::move(node));
             return int(nodes.size()) - 1;
+        }
+        int add(Node node, const Ends &end)
+        {
+            ends.resize(nodes.size());
+            ends.push_back(end);
+            return add(std::move(node));
+        }
+        Ends endsOf(int n) const
+        {
+            return std::size_t(n) < ends.size() ? ends[std::size_t(n)] : Ends{};
+        }
+        /** Keeps the first \e size nodes. */
+        void truncate(std::size_t size)
+        {
+            nodes.resize(size);
+            ends.resize(std::min(ends.size(), size));
         }
         const Node &operator[](int n) const
         {
@@ -119,7 +142,7 @@ namespace needleplan::detail
             (at most two, in \e params; their number in \e count). \e endCos, \e endSin: the
             cosine and sine of the family's arc angle. */
         bool familyRoot(const FirstArcFamily &family, int first, double alpha, double cosAlpha, double sinAlpha,
-                        double endCos, double endSin, int next, CandidateTree::Node &root,
+                        double endCos, double endSin, int next, CandidateTree::Node &root, CandidateTree::Ends &ends,
                         std::array<double, 2> &params, std::size_t &count) const;
         /** addChildren() for hasFastEnumeration(): the same nodes in the same order, bit for bit,
             with the turning points screened before their inverse trigonometry and each point's

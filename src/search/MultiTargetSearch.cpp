@@ -191,7 +191,7 @@ namespace needleplan
         std::vector<int> &stack = scratch.stack;
         std::vector<LastArc> &arcs = scratch.arcs;
         std::vector<Ranked> &ranked = scratch.ranked;
-        tree.nodes.clear();
+        tree.truncate(0);
         stack.clear();
         ranked.clear();
 
@@ -231,19 +231,20 @@ namespace needleplan
             stack.resize(from);
         };
         detail::CandidateTree::Node root;
+        detail::CandidateTree::Ends rootEnds;
         for (std::size_t k = 0; k < rotations.size(); ++k)
         {
             const double alpha = rotations[k];
             const double c = cached ? rotationCos_[k] : std::cos(alpha);
             const double s = cached ? rotationSin_[k] : std::sin(alpha);
-            if (!growth.familyRoot(family, order[0], alpha, c, s, endCos, endSin, order[1], root, rootParams,
-                                   rootCount) ||
+            if (!growth.familyRoot(family, order[0], alpha, c, s, endCos, endSin, order[1], root, rootEnds,
+                                   rootParams, rootCount) ||
                 rootCount == 0)
                 continue;  // with no turning point for the second target no chain goes on
             const std::size_t mark = tree.nodes.size(), before = ranked.size();
-            descend(descend, tree.add(root), 0);
+            descend(descend, tree.add(root, rootEnds), 0);
             if (ranked.size() == before)
-                tree.nodes.resize(mark);  // no chain reaches the last target: nothing refers to these
+                tree.truncate(mark);  // no chain reaches the last target: nothing refers to these
         }
 
         std::sort(ranked.begin(), ranked.end(), [](const Ranked &a, const Ranked &b) {
