@@ -3,8 +3,8 @@
 // 2 threads, as a tree of arcs with 1 and 2 threads, and both with bounded curvature
 // (needle.steering "bounded_curvature") on 2 threads. Each setting runs twice in the same run:
 // with the plain enumeration of every chain (SearchSettings::fastEnumeration off, the code before
-// the pruning) and with the pruning across rotations, whose maps must be the same bit for bit.
-// Prints each time and the ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
+// the fast enumeration) and with the fast enumeration, in turns, whose maps must be the same bit
+// for bit. Prints the least time of each and the ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/AnalyticArcValidator.h"
@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,25 +36,31 @@ namespace
         SearchResult result[2];
     };
 
-    /** Median wall time of \e repeats map computations. */
-    double timeMap(const Problem &problem, const Config &config, bool fast, int repeats, SearchResult &result)
+    /** The least wall time of \e repeats map computations each with the plain and the fast
+        enumeration, taken in turns so that a load on the machine weighs on both alike (the
+        least time is the one least disturbed by it). */
+    void timeMaps(const Problem &problem, Config &config, int repeats)
     {
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
         SearchSettings settings = settingsFor(problem, config.threads);
         settings.reachabilityFilter = config.filter;
         settings.treeOfArcs = config.tree;
         settings.steering = config.steering;
-        settings.fastEnumeration = fast;
-        const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
-        std::vector<double> times;
+        settings.fastEnumeration = false;
+        const MultiTargetSearch plain(problem.radius, problem.targets, &validator, settings);
+        settings.fastEnumeration = true;
+        const MultiTargetSearch fast(problem.radius, problem.targets, &validator, settings);
+        const MultiTargetSearch *searches[2] = {&plain, &fast};
+        for (int k = 0; k < 2; ++k)
+            config.seconds[k] = std::numeric_limits<double>::infinity();
         for (int r = 0; r < repeats; ++r)
-        {
-            const auto start = std::chrono::steady_clock::now();
-            result = search.run(problem.ports);
-            times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        }
-        std::sort(times.begin(), times.end());
-        return times[times.size() / 2];
+            for (int k = 0; k < 2; ++k)
+            {
+                const auto start = std::chrono::steady_clock::now();
+                config.result[k] = searches[k]->run(problem.ports);
+                const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                config.seconds[k] = std::min(config.seconds[k], seconds);
+            }
     }
 
     /** The maps and plans of two runs, bit for bit (doubles compared by their bits: +inf, -0). */
@@ -85,7 +92,7 @@ int main(int argc, char **argv)
     const double firstArcs = double(problem.ports.size()) * double(MultiTargetSearch(problem.radius, problem.targets,
                                                                                      nullptr, {}).orders().size()) *
                              double(problem.rotationSamples);
-    std::printf("damage map of %s: %zu ports x %u rotations, %.3g first arcs; median of %d runs\n", path.c_str(),
+    std::printf("damage map of %s: %zu ports x %u rotations, %.3g first arcs; least of %d runs each\n", path.c_str(),
                 problem.ports.size(), problem.rotationSamples, firstArcs, repeats);
     std::printf("plain: every chain enumerated (fastEnumeration off); fast: the default\n\n");
     std::printf("  %-8s %-18s %-10s %-8s %10s %10s %9s %10s\n", "search", "steering", "pre-filter", "threads",
@@ -93,9 +100,7 @@ int main(int argc, char **argv)
     bool identical = true;
     for (Config &c : configs)
     {
-        // Side by side, so that a load on the machine weighs on both alike.
-        c.seconds[0] = timeMap(problem, c, false, repeats, c.result[0]);
-        c.seconds[1] = timeMap(problem, c, true, repeats, c.result[1]);
+        timeMaps(problem, c, repeats);
         const bool same = sameBits(c.result[0], c.result[1]);
         identical = identical && same;
         std::printf("  %-8s %-18s %-10s %-8u %10.4f %10.4f %8.2fx %10s\n", c.tree ? "tree" : "pattern",
