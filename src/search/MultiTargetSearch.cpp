@@ -198,9 +198,8 @@ namespace needleplan
         const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
         const int last = order.back();
         const Eigen::Vector3d &target = targets_[std::size_t(order[0])];
-        const FirstArcFamily family = order.size() > 1
-                                          ? FirstArcFamily(port, target, radius_, targets_[std::size_t(order[1])])
-                                          : FirstArcFamily(port, target, radius_);
+        // As addRoots(): alpha = 0 towards the second target (order has two targets at least here).
+        const FirstArcFamily family(port, target, radius_, targets_[std::size_t(order[1])]);
         if (!family.exists())
             return {};
         const bool cached = &rotations == &rotations_;
