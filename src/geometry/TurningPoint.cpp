@@ -2,9 +2,12 @@
 
 #include "needleplan/geometry/Angles.h"
 
+#include "TurningPointCandidates.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace needleplan
 {
@@ -17,9 +20,21 @@ namespace needleplan
 
         /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
             at both ends); returns a negative value otherwise. */
-        double onArcParameter(double s, double angle)
+        /** wrapToTwoPi(a), the same double, without fmod where it would return \e a itself. */
+        double quickWrapToTwoPi(double a)
         {
-            const double w = wrapToTwoPi(s);
+            // fmod(a, 2 pi) is exact and returns a itself when |a| < 2 pi.
+            if (!(std::abs(a) < 2.0 * kPi))
+                return wrapToTwoPi(a);
+            if (!(a < 0.0))
+                return a;
+            const double w = a + 2.0 * kPi;
+            return w >= 2.0 * kPi ? 0.0 : w;
+        }
+
+        double onArcParameter(double s, double angle, bool quick = false)
+        {
+            const double w = quick ? quickWrapToTwoPi(s) : wrapToTwoPi(s);
             if (w <= angle)
                 return w;
             if (w <= angle + kEndTolerance)
@@ -74,48 +89,113 @@ namespace needleplan
 
     TurningPoints findTurningPoints(const Arc &arc, const Eigen::Vector3d &target)
     {
-        // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x) and
-        // u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with K = |T - C|^2 + R^2.
-        // g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2), which reduces to
-        //   A0 - B0 cos u = 0,  A0 = K (K - 4 R^2) + 4 R^2 rho^2,  B0 = 4 R rho (K - 2 R^2).
-        const double r = arc.radius;
-        const Eigen::Vector3d rel = target - arc.center;
-        const double x = rel.dot(arc.e1);
-        const double y = rel.dot(arc.e2);
-        const double rho2 = x * x + y * y;
-        const double rho = std::sqrt(rho2);
-        const double k = rel.squaredNorm() + r * r;
-        const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
-        const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
-        const double scale = k * k;
-
+        std::array<double, 2> s{};
+        const std::size_t count = detail::turningPointCandidates(arc, target, s);
         TurningPoints out;
-        if (std::abs(b0) <= kCoefficientTolerance * scale)
-        {
-            // g does not depend on s: either no point works or (target on this very circle)
-            // every point does; then only the ends are reported.
-            if (std::abs(a0) <= kCoefficientTolerance * scale)
-            {
-                addAt(arc, 0.0, target, out);
-                if (arc.angle > 0.0)
-                    addAt(arc, arc.angle, target, out);
-            }
-            return out;
-        }
-        const double cosU = a0 / b0;
-        if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
-            return out;
-        const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
-        const double psi = std::atan2(y, x);
-        double roots[2] = {onArcParameter(psi - delta, arc.angle), onArcParameter(psi + delta, arc.angle)};
-        const bool single = delta == 0.0 || delta == kPi;
-        if (single)
-            roots[1] = -1.0;
-        if (roots[0] > roots[1] && roots[1] >= 0.0)
-            std::swap(roots[0], roots[1]);
-        for (double s : roots)
-            if (s >= 0.0)
-                addAt(arc, s, target, out);
+        for (std::size_t k = 0; k < count; ++k)
+            addAt(arc, s[k], target, out);
         return out;
     }
+
+    namespace detail
+    {
+        namespace
+        {
+            /** Both turning-point candidates, by the closed form; with \e screen, targets
+                whose two roots lie off the arc by far more than round-off are ruled out first,
+                without acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN). */
+            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s,
+                                   bool screen, bool filter, double endCos, double endSin)
+            {
+                // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x)
+                // and u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with
+                // K = |T - C|^2 + R^2. g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2),
+                // which reduces to A0 - B0 cos u = 0, A0 = K (K - 4 R^2) + 4 R^2 rho^2,
+                // B0 = 4 R rho (K - 2 R^2).
+                const double r = arc.radius;
+                const Eigen::Vector3d rel = target - arc.center;
+                const double x = rel.dot(arc.e1);
+                const double y = rel.dot(arc.e2);
+                if (filter)
+                {
+                    // mayReach(arc, target), from the same x and y (ReachabilityTori.cpp).
+                    const double slack = 4.0 * (1e-12 * r) * r;
+                    const double lhs = rel.squaredNorm() - 3.0 * r * r - slack;
+                    if (!(lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y)))
+                        return 0;
+                }
+                const double rho2 = x * x + y * y;
+                const double rho = std::sqrt(rho2);
+                const double k = rel.squaredNorm() + r * r;
+                const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
+                const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
+                const double scale = k * k;
+
+                std::size_t count = 0;
+                if (std::abs(b0) <= kCoefficientTolerance * scale)
+                {
+                    // g does not depend on s: either no point works or (target on this very
+                    // circle) every point does; then only the ends are reported.
+                    if (std::abs(a0) <= kCoefficientTolerance * scale)
+                    {
+                        s[count++] = 0.0;
+                        if (arc.angle > 0.0)
+                            s[count++] = arc.angle;
+                    }
+                    return count;
+                }
+                // Screened: a clear miss needs no division (it would give |cosU| > 1.0099).
+                if (screen && std::abs(a0) > 1.01 * std::abs(b0))
+                    return 0;
+                const double cosU = a0 / b0;
+                if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
+                    return 0;
+                if (screen && arc.angle <= kPi)
+                {
+                    // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of
+                    // products; off by ~1e-15, against the margin 1e-9. With angle <= pi a root
+                    // whose sine is below -1e-9 is beyond the end tolerances (1e-12) of
+                    // onArcParameter, and so is one more than 1e-9 past the end direction.
+                    constexpr double kMargin = 1e-9;
+                    const double c = std::clamp(cosU, -1.0, 1.0);
+                    const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
+                    // Scaled by rho: the signs need no division.
+                    const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
+                    const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
+                    const bool endKnown = endCos == endCos && arc.angle < kPi - 1e-3;
+                    const double margin = kMargin * rho;
+                    bool off = true;
+                    for (int i = 0; i < 2 && off; ++i)
+                        off = sinRoot[i] < -margin || (endKnown && endCos * sinRoot[i] - endSin * cosRoot[i] > margin);
+                    if (off)
+                        return 0;
+                }
+                const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
+                const double psi = std::atan2(y, x);
+                double roots[2] = {onArcParameter(psi - delta, arc.angle, screen),
+                                   onArcParameter(psi + delta, arc.angle, screen)};
+                const bool single = delta == 0.0 || delta == kPi;
+                if (single)
+                    roots[1] = -1.0;
+                if (roots[0] > roots[1] && roots[1] >= 0.0)
+                    std::swap(roots[0], roots[1]);
+                for (double root : roots)
+                    if (root >= 0.0)
+                        s[count++] = root;
+                return count;
+            }
+        }  // namespace
+
+        std::size_t turningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s)
+        {
+            constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+            return candidates(arc, target, s, false, false, kUnknown, kUnknown);
+        }
+
+        std::size_t screenedTurningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, bool filter,
+                                                   double endCos, double endSin, std::array<double, 2> &s)
+        {
+            return candidates(arc, target, s, true, filter, endCos, endSin);
+        }
+    }  // namespace detail
 }  // namespace needleplan

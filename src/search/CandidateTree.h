@@ -5,6 +5,7 @@
 // may grow. Not installed.
 
 #include "needleplan/geometry/CsPath.h"
+#include "needleplan/geometry/FirstArcFamily.h"
 #include "needleplan/geometry/Shapes.h"
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/plan/InsertionChain.h"
@@ -12,6 +13,9 @@
 #include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <limits>
 #include <vector>
 
@@ -21,6 +25,7 @@ namespace needleplan::detail
         an arc of its parent's chain (or at the port, for a root). */
     struct CandidateTree
     {
+        static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
         struct Node
         {
             Arc arc;
@@ -37,11 +42,36 @@ namespace needleplan::detail
             signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
         };
         std::vector<Node> nodes;
+        /** The fast enumeration's screen of a node's turning points: the cosine and sine of its
+            arc's angle and of its turnParam (NaN where unknown). */
+        struct Ends
+        {
+            double endCos{kUnknown}, endSin{kUnknown}, turnCos{kUnknown}, turnSin{kUnknown};
+        };
+        /** ends[n] for the nodes the fast enumeration added (a side table, so that the plain
+            enumeration's nodes stay as they were); may be shorter than nodes. */
+        std::vector<Ends> ends;
 
         int add(Node node)
         {
             nodes.push_back(std::move(node));
             return int(nodes.size()) - 1;
+        }
+        int add(Node node, const Ends &end)
+        {
+            ends.resize(nodes.size());
+            ends.push_back(end);
+            return add(std::move(node));
+        }
+        Ends endsOf(int n) const
+        {
+            return std::size_t(n) < ends.size() ? ends[std::size_t(n)] : Ends{};
+        }
+        /** Keeps the first \e size nodes. */
+        void truncate(std::size_t size)
+        {
+            nodes.resize(size);
+            ends.resize(std::min(ends.size(), size));
         }
         const Node &operator[](int n) const
         {
@@ -110,6 +140,49 @@ namespace needleplan::detail
         double curvatureAwareBound(const CandidateTree &tree, int node) const;
         /** True if the chain ending at \e node keeps to the spin limit. */
         bool withinSpinLimit(const CandidateTree &tree, int node) const;
+
+        /** True if the streamlined enumeration (SearchSettings::fastEnumeration) applies:
+            constant curvature, no template heading, no intermediate turns. */
+        bool hasFastEnumeration() const
+        {
+            return !bounded() && !settings_.entryHeading && settings_.maxIntermediateTurns == 0;
+        }
+        /** addRoots()' first arc of \e family at the rotation with cosine \e cosAlpha and sine
+            \e sinAlpha, if addRoots() would add it, and its turning points for target \e next
+            (at most two, in \e params; their number in \e count). \e endCos, \e endSin: the
+            cosine and sine of the family's arc angle. */
+        bool familyRoot(const FirstArcFamily &family, int first, double alpha, double cosAlpha, double sinAlpha,
+                        double endCos, double endSin, int next, CandidateTree::Node &root, CandidateTree::Ends &ends,
+                        std::array<double, 2> &params, std::size_t &count) const;
+        /** addChildren() for hasFastEnumeration(): the same nodes in the same order, bit for bit,
+            with the turning points screened before their inverse trigonometry and each point's
+            sine and cosine computed once. With \e first, the turning points on the node's own
+            arc are those given (\e firstCount of them), as familyRoot() found them. */
+        void addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                             const std::array<double, 2> *first = nullptr, std::size_t firstCount = 0) const;
+
+        /** Gives the arcs of the chain ending at \e node that addChildrenFast() built without
+            their spin the spin addChildren() would have given them, before chainOf(). */
+        void completeSpins(CandidateTree &tree, int node) const;
+
+        /** A chain's last arc known by its cost alone: what addChildren() would add, without
+            the arc's frame and spin, which only the chains that could win need. */
+        struct LastArc
+        {
+            double cost{0.0};  // of the whole chain, exactly as addChildren() computes it
+            int node{-1};      // the chain the arc continues
+            int on{-1};        // the node of the arc it starts on
+            double turnParam{0.0};
+            unsigned spins{0};
+            bool pattern{true};
+            int added{-1};  // its node once addLastArc() has built it
+        };
+        /** The arcs addChildren(tree, node, target) would add, in the same order and with the
+            same costs, appended to \e out without building them (hasFastEnumeration() only). */
+        void lastArcs(const CandidateTree &tree, int node, int target, std::vector<LastArc> &out) const;
+        /** Adds \e arc (from lastArcs() for \e target) to \e tree as addChildren() would have
+            (the same node, bit for bit), once, and returns its node. */
+        int addLastArc(CandidateTree &tree, LastArc &arc, int target) const;
 
         double radius() const
         {

@@ -114,6 +114,9 @@ namespace needleplan
     private:
         BestChains bestChainsOver(const Eigen::Vector3d &port, const std::vector<int> &order,
                                   const std::vector<double> &rotations) const;
+        /** bestChainsOver() by SearchSettings::fastEnumeration: the same answer, bit for bit. */
+        BestChains bestChainsFast(const Eigen::Vector3d &port, const std::vector<int> &order,
+                                    const std::vector<double> &rotations) const;
         /** The best chains of \e order among those \e growth offers, ignoring every chain a
             bound proves to cost more than \e ceiling (an upper bound on the best's damage). */
         BestChains bestChainsBelow(const detail::ChainGrowth &growth, const Eigen::Vector3d &port,
@@ -134,6 +137,7 @@ namespace needleplan
         SearchSettings settings_;
         std::vector<std::vector<int>> orders_;
         std::vector<double> rotations_;
+        std::vector<double> rotationCos_, rotationSin_;  // of rotations_
     };
 }  // namespace needleplan
 
