@@ -34,6 +34,7 @@ add_library(needleplan_core
   search/MultiTargetSearch.cpp
   search/OrderSearch.cpp
   search/PortSweep.cpp
+  search/ContinuousBound.cpp
   search/Refinement.cpp
   search/RemainingDamageBound.cpp
   search/SearchSettingsFor.cpp

@@ -36,7 +36,7 @@ needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.c
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp
   search/TreeOfArcsTest.cpp search/ClinicalLimitsTest.cpp search/OrderSearchTest.cpp
   search/IntermediateTurnsTest.cpp search/BranchAndBoundTest.cpp search/BoundedCurvatureTest.cpp
-  search/RefinementTest.cpp search/PuncturesTest.cpp)
+  search/RefinementTest.cpp search/PuncturesTest.cpp search/ContinuousBoundTest.cpp)
 # BranchAndBoundTest reaches into the search's internals.
 target_include_directories(test_search PRIVATE ${PROJECT_SOURCE_DIR}/src/search)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp plan/ReplayCurvatureTest.cpp

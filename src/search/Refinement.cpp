@@ -1,6 +1,7 @@
 #include "needleplan/search/Refinement.h"
 
 #include "needleplan/geometry/Angles.h"
+#include "needleplan/search/ContinuousBound.h"
 
 #include <boost/math/tools/minima.hpp>
 #include <nlopt.hpp>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -136,6 +138,127 @@ namespace needleplan
             std::vector<double> bestX_;
         };
 
+        /** Runs \e count jobs on up to \e threads threads (0: one per hardware thread); the first
+            exception is rethrown once every worker has joined. Each job writes only its own
+            slot, so the results do not depend on the thread count. */
+        template <class Job>
+        void inParallel(std::size_t count, unsigned threads, const Job &job)
+        {
+            std::atomic<std::size_t> next{0};
+            std::exception_ptr failure;
+            std::mutex failureMutex;
+            auto work = [&] {
+                try
+                {
+                    for (std::size_t i = next++; i < count; i = next++)
+                        job(i);
+                }
+                catch (...)
+                {
+                    const std::lock_guard<std::mutex> lock(failureMutex);
+                    failure = failure ? failure : std::current_exception();
+                    next = count;
+                }
+            };
+            const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+            const std::size_t used = std::min<std::size_t>(count, threads == 0 ? hardware : threads);
+            std::vector<std::thread> workers;
+            for (std::size_t t = 1; t < used; ++t)
+                workers.emplace_back(work);
+            work();
+            for (std::thread &w : workers)
+                w.join();
+            if (failure)
+                std::rethrow_exception(failure);
+        }
+
+        /** The least damage of \e order over a lattice of \e n points per axis spanning one grid
+            step either side of \e centre's port in x and y (inside the rectangle) and one
+            rotation step either side of its rotation. A start the simplex cannot reach by
+            itself: where the optimum sits on a feasibility edge, the penalty's cliff stops the
+            simplex short, while a lattice point lands past it. */
+        LocalResult bestOfLattice(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &centre,
+                                  unsigned n, unsigned threads)
+        {
+            LocalResult result;
+            if (n < 2)
+                return result;
+            const std::array<double, 3> step{gridStep(ports.xMin, ports.xMax, ports.nx),
+                                             gridStep(ports.yMin, ports.yMax, ports.ny),
+                                             2.0 * kPi / double(search.settings().rotationSamples)};
+            std::vector<std::optional<InsertionChain>> chains(std::size_t(n) * n * n);
+            inParallel(chains.size(), threads, [&](std::size_t index) {
+                const std::array<std::size_t, 3> at{index % n, index / n % n, index / n / n};
+                std::array<double, 3> v{centre.port.x(), centre.port.y(), centre.rotation};
+                for (int c = 0; c < 3; ++c)
+                    v[c] += step[c] * (-1.0 + 2.0 * double(at[c]) / double(n - 1));
+                if (v[0] < ports.xMin || v[0] > ports.xMax || v[1] < ports.yMin || v[1] > ports.yMax)
+                    return;
+                chains[index] = search.bestChainAt(Eigen::Vector3d(v[0], v[1], ports.z), centre.order, v[2]);
+            });
+            result.evaluations = unsigned(chains.size());
+            for (std::optional<InsertionChain> &chain : chains)
+                if (chain && (!result.chain || chain->damage() < result.chain->damage()))
+                    result.chain = std::move(chain);
+            return result;
+        }
+
+        /** A compass search from \e start in its order: the 26 moves to the corners, edges and
+            faces of a cube of the current step about the best point are all tried, the best valid
+            improvement taken (ties to the first move, so it is fixed); with none, the step
+            halves, down to \e finest grid steps or until \e evaluations are spent. Only valid chains are ever accepted, so it walks
+            along a feasibility edge the simplex stalls at, never across it. */
+        LocalResult compassSearch(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &start,
+                                  double initial, double finest, unsigned evaluations)
+        {
+            LocalResult result;
+            result.chain = start;
+            const std::array<double, 3> unit{gridStep(ports.xMin, ports.xMax, ports.nx),
+                                             gridStep(ports.yMin, ports.yMax, ports.ny),
+                                             2.0 * kPi / double(search.settings().rotationSamples)};
+            Point best{start.port.x(), start.port.y(), start.rotation};
+            for (double scale = initial; scale >= finest && result.evaluations < evaluations;)
+            {
+                std::optional<InsertionChain> move;
+                Point moveTo{};
+                for (int i = -1; i <= 1; ++i)
+                    for (int j = -1; j <= 1; ++j)
+                        for (int k = -1; k <= 1; ++k)
+                        {
+                            const std::array<int, 3> dir{i, j, k};
+                            Point trial = best;
+                            bool moved = false, held = false;
+                            for (int c = 0; c < 3; ++c)
+                                if (dir[c] != 0)
+                                {
+                                    trial[c] += dir[c] * scale * unit[c];
+                                    moved = true;
+                                    held = held || !(unit[c] > 0.0);  // a coordinate of one grid column
+                                }
+                            if (!moved || held || result.evaluations >= evaluations || trial[0] < ports.xMin || trial[0] > ports.xMax || trial[1] < ports.yMin ||
+                                trial[1] > ports.yMax)
+                                continue;
+                            ++result.evaluations;
+                            auto chain = search.bestChainAt(Eigen::Vector3d(trial[0], trial[1], ports.z), start.order,
+                                                            trial[2]);
+                            const double bar = move ? move->damage() : result.chain->damage();
+                            if (chain && chain->damage() < bar)
+                            {
+                                move = std::move(chain);
+                                moveTo = trial;
+                            }
+                        }
+                if (move)
+                {
+                    result.chain = std::move(move);
+                    best = moveTo;
+                }
+                else
+                    scale *= 0.5;
+            }
+            return result;
+        }
+
         /** The starts: the coordinate descent's result, then the \e perOrder best cells of each
             order's map with their best rotation. */
         std::vector<Start> startsFor(const MultiTargetSearch &search, const SearchedCells &cells, const PortGrid &ports,
@@ -191,34 +314,29 @@ namespace needleplan
         const std::vector<Start> starts = startsFor(search, cells, ports, gridBest, result.chain, settings.startsPerOrder);
         const double penalty = 10.0 * result.gridDamage + 1.0;
         std::vector<LocalResult> solved(starts.size());
-        std::atomic<std::size_t> next{0};
-        std::exception_ptr failure;
-        std::mutex failureMutex;
-        auto work = [&] {
-            try
-            {
-                for (std::size_t i = next++; i < starts.size(); i = next++)
-                    solved[i] = LocalSolve(search, ports, starts[i], penalty).run(settings.evaluationsPerStart, settings.restarts);
-            }
-            catch (...)
-            {
-                // Carried out of the worker and rethrown once every worker has joined.
-                const std::lock_guard<std::mutex> lock(failureMutex);
-                failure = failure ? failure : std::current_exception();
-                next = starts.size();
-            }
-        };
-        const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-        const std::size_t threads =
-            std::min<std::size_t>(starts.size(), settings.threads == 0 ? hardware : settings.threads);
-        std::vector<std::thread> workers;
-        for (std::size_t t = 1; t < threads; ++t)
-            workers.emplace_back(work);
-        work();
-        for (std::thread &w : workers)
-            w.join();
-        if (failure)
-            std::rethrow_exception(failure);
+        inParallel(starts.size(), settings.threads, [&](std::size_t i) {
+            LocalSolve solve(search, ports, starts[i], penalty);
+            solved[i] = solve.run(settings.evaluationsPerStart, settings.restarts);
+        });
+        // The polish: the compass search from the best simplex result and from the best point
+        // of a small lattice about the grid optimum, in parallel; each only ever improves.
+        const InsertionChain *simplexBest = &result.chain;
+        for (const LocalResult &local : solved)
+            if (local.chain && local.chain->damage() < simplexBest->damage())
+                simplexBest = &*local.chain;
+        LocalResult lattice = bestOfLattice(search, ports, gridBest, settings.latticePoints, settings.threads);
+        std::vector<const InsertionChain *> polishFrom{simplexBest};
+        if (lattice.chain)
+            polishFrom.push_back(&*lattice.chain);
+        const double initial = settings.latticePoints > 1 ? 1.0 / double(settings.latticePoints - 1) : 0.5;
+        std::vector<LocalResult> polished(polishFrom.size());
+        inParallel(polishFrom.size(), settings.threads, [&](std::size_t i) {
+            polished[i] = compassSearch(search, ports, *polishFrom[i], initial, settings.finestStep,
+                                        4 * settings.evaluationsPerStart);
+        });
+        solved.push_back(std::move(lattice));
+        for (LocalResult &local : polished)
+            solved.push_back(std::move(local));
         for (LocalResult &local : solved)
         {
             result.evaluations += local.evaluations;
@@ -228,7 +346,28 @@ namespace needleplan
                 result.chain = std::move(*local.chain);
             }
         }
+        const SearchSettings &searched = search.settings();
+        if (settings.certificateCells > 0 && searched.steering == Steering::ConstantCurvature &&
+            !searched.entryHeading && searched.maxIntermediateTurns == 0)
+        {
+            ContinuousBoundSettings budget;
+            budget.maxCells = settings.certificateCells;
+            const ContinuousBound bound =
+                continuousLowerBound(search.radius(), search.targets(), ports, result.refinedDamage, budget);
+            result.certified = true;
+            result.lowerBound = bound.lowerBound;
+            result.boundCells = bound.cells;
+            result.boundClosed = bound.closed;
+        }
         return result;
+    }
+
+    double Refinement::gapPercent() const
+    {
+        if (!certified)
+            return std::numeric_limits<double>::quiet_NaN();
+        return lowerBound > 0.0 ? 100.0 * (refinedDamage - lowerBound) / lowerBound
+                                : std::numeric_limits<double>::infinity();
     }
 
     Refinement refineChain(const MultiTargetSearch &search, const InsertionChain &gridBest, const PortGrid &ports,

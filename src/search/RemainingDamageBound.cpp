@@ -57,6 +57,14 @@ namespace needleplan
         std::vector<double> toSet(remaining.size());
         for (std::size_t i = 0; i < remaining.size(); ++i)
             toSet[i] = distanceToSet(reachable, straight, remaining[i]);
+        return remainingDamageBoundFromDistances(toSet, remaining);
+    }
+
+    double remainingDamageBoundFromDistances(const std::vector<double> &toSet,
+                                             const std::vector<Eigen::Vector3d> &remaining)
+    {
+        if (remaining.empty())
+            return 0.0;
         const double farthest = *std::max_element(toSet.begin(), toSet.end());
         return std::max(farthest, 0.5 * spanningTreeLength(remaining, toSet));
     }

@@ -59,3 +59,99 @@ TEST(Refinement, NeverWorseThanTheDescentOrTheGridAndTheSameOnAnyThreadCount)
     // The finding: the descent stalls in curved valleys on about half of such problems.
     EXPECT_GE(better, 3) << "the multi-start subplex never beat the coordinate descent";
 }
+
+namespace
+{
+    /** One seeded problem of the lattice battery: 2 or 3 targets, spheres on most. */
+    Problem latticeProblem(std::uint64_t seed)
+    {
+        RandomProblemSpec spec;
+        spec.seed = seed;
+        spec.targets = 2 + seed % 2;
+        spec.spheres = seed % 4;
+        spec.rotationSamples = 36;
+        spec.ports = PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 11, 11};
+        return randomProblem(spec);
+    }
+
+    /** The least damage of \e order over a lattice of n points per axis spanning one grid step
+        either side of \e centre in x and y and one rotation step either side of \e rotation,
+        kept inside the port rectangle; by the search's own evaluation at a fixed (port,
+        rotation). */
+    std::optional<InsertionChain> denseLattice(const MultiTargetSearch &search, const PortGrid &ports,
+                                               const InsertionChain &centre, int n)
+    {
+        const double hx = (ports.xMax - ports.xMin) / double(ports.nx - 1);
+        const double hy = (ports.yMax - ports.yMin) / double(ports.ny - 1);
+        const double hr = 2.0 * 3.14159265358979323846 / double(search.settings().rotationSamples);
+        std::optional<InsertionChain> best;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                for (int k = 0; k < n; ++k)
+                {
+                    const double t = 2.0 / double(n - 1);
+                    const double x = centre.port.x() + hx * (-1.0 + t * i);
+                    const double y = centre.port.y() + hy * (-1.0 + t * j);
+                    if (x < ports.xMin || x > ports.xMax || y < ports.yMin || y > ports.yMax)
+                        continue;
+                    const double r = centre.rotation + hr * (-1.0 + t * k);
+                    auto chain = search.bestChainAt(Eigen::Vector3d(x, y, ports.z), centre.order, r);
+                    if (chain && (!best || chain->damage() < best->damage()))
+                        best = std::move(chain);
+                }
+        return best;
+    }
+}  // namespace
+
+// The test: the refinement reaches at least the best point of a dense lattice of ±1 grid
+// step and ±1 rotation step about the grid optimum (13 points per axis, finer than and not nested in
+// the refinement's own 5-point lattice), and the certificate is below every plan found.
+TEST(Refinement, NoWorseThanADenseLatticeAndTheCertificateBelowEveryPlan)
+{
+    int compared = 0, closer = 0;
+    for (std::uint64_t seed = 101; seed <= 124; ++seed)
+    {
+        const Problem problem = latticeProblem(seed);
+        const AnalyticArcValidator validator(0.0, problem.tissue, problem.spheres, problem.radius);
+        const MultiTargetSearch search(problem.radius, problem.targets, &validator, searchSettingsFor(problem, 1));
+        const SearchResult grid = search.run(problem.ports);
+        if (!grid.best)
+            continue;
+        ++compared;
+        RefinementSettings one, two;
+        one.threads = 1;
+        two.threads = 2;
+        const Refinement refined = refineGridOptimum(search, grid, problem.ports, one);
+        const std::optional<InsertionChain> lattice = denseLattice(search, problem.ports, *grid.best, 13);
+        ASSERT_TRUE(lattice) << "seed " << seed;
+        EXPECT_LE(refined.refinedDamage, lattice->damage() * (1.0 + 1e-6))
+            << "seed " << seed << ": refined " << refined.refinedDamage << ", lattice " << lattice->damage();
+        closer += refined.refinedDamage < lattice->damage() - 1e-9 ? 1 : 0;
+
+        // The certificate: computed, below every plan of the battery, and a lower bound that
+        // means something (above the first arc alone to the nearest target).
+        ASSERT_TRUE(refined.certified) << "seed " << seed;
+        EXPECT_LE(refined.lowerBound, refined.refinedDamage) << "seed " << seed;
+        EXPECT_LE(refined.lowerBound, lattice->damage()) << "seed " << seed;
+        EXPECT_LE(refined.lowerBound, grid.best->damage()) << "seed " << seed;
+        EXPECT_GT(refined.lowerBound, 0.0) << "seed " << seed;
+        EXPECT_GE(refined.gapPercent(), 0.0);
+
+        // The same refinement and certificate on two threads.
+        const Refinement parallel = refineGridOptimum(search, grid, problem.ports, two);
+        EXPECT_EQ(refined.refinedDamage, parallel.refinedDamage) << "seed " << seed;
+        EXPECT_EQ(refined.chain.port, parallel.chain.port) << "seed " << seed;
+        EXPECT_EQ(refined.chain.rotation, parallel.chain.rotation) << "seed " << seed;
+        EXPECT_EQ(refined.lowerBound, parallel.lowerBound) << "seed " << seed;
+        EXPECT_EQ(refined.boundCells, parallel.boundCells) << "seed " << seed;
+
+        // Every refined plan replays independently.
+        const replay::World world = replay::worldFromProblem(nlohmann::json::parse(problemToJson(problem)));
+        const replay::Report report = testing_support::replayLibraryPlan(Plan::fromChain(refined.chain), world);
+        EXPECT_TRUE(report.ok) << "seed " << seed << "\n" << report.summary();
+        EXPECT_NEAR(report.tissueDamage, refined.refinedDamage, 1e-6) << "seed " << seed;
+    }
+    EXPECT_GE(compared, 20);
+    // Continuous, not a lattice point: most refined plans end strictly below the lattice.
+    EXPECT_GE(closer, compared / 2);
+}

@@ -105,6 +105,18 @@ namespace needleplan
             return settings_;
         }
 
+        /** \brief The needle's radius of curvature. */
+        double radius() const
+        {
+            return radius_;
+        }
+
+        /** \brief The targets, indexed as in the orders. */
+        const std::vector<Eigen::Vector3d> &targets() const
+        {
+            return targets_;
+        }
+
         /** \brief Every target order, in lexicographic order (exhaustive search only; empty otherwise). */
         const std::vector<std::vector<int>> &orders() const
         {

@@ -18,6 +18,20 @@ namespace needleplan
         double refinedDamage{0.0};
         /** \brief Objective evaluations made. */
         unsigned evaluations{0};
+        /** \brief True if the certificate was computed (constant curvature, no template, no
+            intermediate turns, RefinementSettings::certificateCells > 0). */
+        bool certified{false};
+        /** \brief The certificate (ContinuousBound.h): no plan of any order from any port of the
+            rectangle at any rotation has less damage than this (if certified). */
+        double lowerBound{0.0};
+        /** \brief Cells the certificate's branch and bound bounded. */
+        std::size_t boundCells{0};
+        /** \brief True if the certificate closed the gap (lowerBound within 1e-9 of refinedDamage). */
+        bool boundClosed{false};
+
+        /** \brief How far above the continuous optimum the refined damage can be, in percent:
+            100 (refinedDamage - lowerBound) / lowerBound (if certified; infinite if the bound is 0). */
+        double gapPercent() const;
     };
 
     /** \brief How the grid's optimum is refined off the grid (refineGridOptimum). */
@@ -29,6 +43,14 @@ namespace needleplan
         unsigned evaluationsPerStart{400};
         /** \brief Fresh simplices from the best point so far, while they improve it. */
         unsigned restarts{8};
+        /** \brief Points per axis of the lattice about the grid optimum (one grid step either side
+            in x and y, one rotation step in the rotation) whose best point starts a polish; 0 or 1:
+            none. */
+        unsigned latticePoints{5};
+        /** \brief The compass search's last step, in grid steps (and rotation steps). */
+        double finestStep{1e-7};
+        /** \brief Cell budget of the certificate (ContinuousBoundSettings::maxCells); 0: none. */
+        std::size_t certificateCells{20000};
         /** \brief Worker threads for the starts (the result does not depend on it); 0: one per
             hardware thread. */
         unsigned threads{1};
@@ -41,8 +63,13 @@ namespace needleplan
         than any plan, so no step lands on an invalid plan and the result always replays. The
         starts are the grid optimum after the cyclic coordinate descent of refineChain (so the
         result is never worse than it, nor than the grid), and the \e startsPerOrder best cells of
-        each order's damage map, solved in parallel; the best result wins, ties to the earlier
-        start, so it is the same for every thread count. */
+        each order's damage map, solved in parallel. A polish follows: a compass search that
+        accepts only valid chains, from the best simplex result and from the best point of a
+        small lattice about the grid optimum (RefinementSettings::latticePoints), which finds the
+        optima on feasibility edges where the penalty's cliff stops the simplex. The best result
+        wins, ties to the earlier start, so it is the same for every thread count. Last, where the
+        model allows, the certificate (ContinuousBound.h): a lower bound on the damage over the
+        whole port rectangle and rotation circle, every order. */
     Refinement refineGridOptimum(const MultiTargetSearch &search, const SearchResult &grid, const PortGrid &ports,
                                  const RefinementSettings &settings = {});
 

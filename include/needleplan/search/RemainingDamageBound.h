@@ -24,6 +24,12 @@ namespace needleplan
     /** \brief The same bound when the reachable channel also has straight pieces (bounded curvature). */
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                 const std::vector<Eigen::Vector3d> &remaining);
+    /** \brief The same bound from each remaining target's distance to the reachable set, or any
+        lower bound on it, \e toSet[i] for \e remaining[i]: the bound does not increase when a
+        distance decreases, so lower bounds on the distances give a lower bound (the certificate
+        of ContinuousBound.h). */
+    double remainingDamageBoundFromDistances(const std::vector<double> &toSet,
+                                             const std::vector<Eigen::Vector3d> &remaining);
 }  // namespace needleplan
 
 #endif

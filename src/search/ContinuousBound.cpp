@@ -1,0 +1,204 @@
+#include "needleplan/search/ContinuousBound.h"
+
+#include "needleplan/geometry/Angles.h"
+#include "needleplan/geometry/FirstArcFamily.h"
+#include "needleplan/geometry/Shapes.h"
+#include "needleplan/search/RemainingDamageBound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace needleplan
+{
+    namespace
+    {
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+        /** Lowers every distance the bound uses by this much: Arc::distanceTo and the norms are
+            rounded, the bound must not be. */
+        constexpr double kRoundOff = 1e-12;
+
+        /** A box of ports [x0, x1] x [y0, y1] and first-arc rotations [a0, a1], and its bound. */
+        struct Cell
+        {
+            double x0, x1, y0, y1, a0, a1;
+            double bound{0.0};
+            std::size_t id{0};
+        };
+
+        /** The heap's order: the least bound first, ties to the older cell, so the run is fixed. */
+        struct Later
+        {
+            bool operator()(const Cell &a, const Cell &b) const
+            {
+                return a.bound > b.bound || (a.bound == b.bound && a.id > b.id);
+            }
+        };
+
+        /** Sagitta of a minor arc of radius r on a chord d <= 2r: how far it strays from the chord. */
+        double sagitta(double r, double d)
+        {
+            return r - std::sqrt(std::max(0.0, r * r - 0.25 * d * d));
+        }
+
+        class CellBound
+        {
+        public:
+            CellBound(double radius, const std::vector<Eigen::Vector3d> &targets, double z)
+              : radius_(radius), targets_(targets), z_(z)
+            {
+            }
+
+            /** The least damage any chain from a (port, rotation) of \e cell can have. */
+            double operator()(const Cell &cell) const
+            {
+                double least = kInfinity;
+                for (std::size_t f = 0; f < targets_.size(); ++f)
+                    least = std::min(least, firstTargetBound(cell, f));
+                return least;
+            }
+
+        private:
+            double firstTargetBound(const Cell &cell, std::size_t f) const
+            {
+                const double r = radius_;
+                const Eigen::Vector3d &t = targets_[f];
+                // The nearest and farthest port of the box from t: the first arc's length
+                // 2 R asin(d / 2R) grows with the chord d, so the nearest port bounds it.
+                const double dx = std::max({cell.x0 - t.x(), 0.0, t.x() - cell.x1});
+                const double dy = std::max({cell.y0 - t.y(), 0.0, t.y() - cell.y1});
+                const double dz = t.z() - z_;
+                const double dMin = std::sqrt(dx * dx + dy * dy + dz * dz);
+                if (dMin > 2.0 * r)
+                    return kInfinity;  // no first arc of radius R reaches t from the box
+                const double fx = std::max(std::abs(cell.x0 - t.x()), std::abs(cell.x1 - t.x()));
+                const double fy = std::max(std::abs(cell.y0 - t.y()), std::abs(cell.y1 - t.y()));
+                const double dMax = std::sqrt(fx * fx + fy * fy + dz * dz);
+                const double first = 2.0 * r * std::asin(std::min(1.0, dMin / (2.0 * r))) - kRoundOff;
+                std::vector<Eigen::Vector3d> remaining;
+                for (std::size_t i = 0; i < targets_.size(); ++i)
+                    if (i != f)
+                        remaining.push_back(targets_[i]);
+                if (remaining.empty())
+                    return first;
+
+                const Eigen::Vector3d p0(0.5 * (cell.x0 + cell.x1), 0.5 * (cell.y0 + cell.y1), z_);
+                const double rho = 0.5 * std::hypot(cell.x1 - cell.x0, cell.y1 - cell.y0);
+                const double delta = 0.5 * (cell.a1 - cell.a0);
+                const double hMax = sagitta(r, std::min(dMax, 2.0 * r));
+                const double d0 = (t - p0).norm();
+                // Any first arc of the box lies within hMax of its chord, which lies within rho
+                // of the middle port's chord: a bound for every rotation at once.
+                const Segment chord{p0, t};
+                std::vector<double> free(remaining.size());
+                for (std::size_t i = 0; i < remaining.size(); ++i)
+                    free[i] = chord.distanceTo(remaining[i]) - rho - hMax;
+                double least = kInfinity;
+                for (std::size_t s = 0; s < targets_.size(); ++s)
+                {
+                    if (s == f)
+                        continue;
+                    std::vector<double> toSet = free;
+                    if (d0 > 0.0 && d0 <= 2.0 * r)
+                    {
+                        const double stray = strayOf(p0, rho, delta, d0, dMax, hMax, t, targets_[s]);
+                        const Arc middle = FirstArcFamily(p0, t, r, targets_[s]).arcAt(0.5 * (cell.a0 + cell.a1));
+                        for (std::size_t i = 0; i < remaining.size(); ++i)
+                            toSet[i] = std::max(toSet[i], middle.distanceTo(remaining[i]) - stray);
+                    }
+                    for (double &d : toSet)
+                        d = std::max(0.0, d - kRoundOff);
+                    least = std::min(least, first + remainingDamageBoundFromDistances(toSet, remaining));
+                }
+                return least;
+            }
+
+            /** A bound on the distance from any first arc of the box (port p within rho of p0,
+                rotation within delta of the middle one) to the middle arc, point by point at
+                the same fraction of the chord: rho + |g - g0| + h0 |w - w0| (docs/algorithms.md,
+                "The certificate"). */
+            double strayOf(const Eigen::Vector3d &p0, double rho, double delta, double d0, double dMax,
+                           double hMax, const Eigen::Vector3d &t, const Eigen::Vector3d &reference) const
+            {
+                const double r = radius_;
+                // The bulge g(lambda d) changes with the chord by at most (d/4)/sqrt(R^2 - d^2/4).
+                const double slope = dMax < 2.0 * r ? 0.25 * dMax / std::sqrt(r * r - 0.25 * dMax * dMax) : kInfinity;
+                const double dg = std::min(hMax, rho * slope);
+                const Eigen::Vector3d u0 = (t - p0) / d0;
+                const double du = std::min(2.0, 2.0 * rho / d0);
+                const Eigen::Vector3d q0 = reference - p0;
+                const Eigen::Vector3d n0 = q0 - q0.dot(u0) * u0;
+                const double dn = 2.0 * rho + (2.0 * q0.norm() + rho) * du;
+                // FirstArcFamily falls back to another reference direction near the chord's line:
+                // only when the box keeps clear of it is the reference direction continuous.
+                const double clear = 1e-9 * std::max(q0.norm() + rho, r);
+                const double dv = n0.norm() - dn > clear ? std::min(2.0, 2.0 * dn / n0.norm()) : 2.0;
+                const double dw = std::min(2.0, std::min(2.0, delta) + 2.0 * dv + du);
+                return rho + dg + sagitta(r, d0) * dw;
+            }
+
+            double radius_;
+            const std::vector<Eigen::Vector3d> &targets_;
+            double z_;
+        };
+    }  // namespace
+
+    ContinuousBound continuousLowerBound(double radius, const std::vector<Eigen::Vector3d> &targets,
+                                         const PortGrid &ports, double incumbent,
+                                         const ContinuousBoundSettings &settings)
+    {
+        if (!(radius > 0.0) || targets.empty())
+            throw std::invalid_argument("continuousLowerBound: a radius > 0 and at least one target are needed");
+        const CellBound boundOf(radius, targets, ports.z);
+        // Which side to halve: the one along which the box's arcs stray most, a rotation
+        // weighed by how far a typical first arc bulges from its chord.
+        double bulge = 0.0;
+        const Eigen::Vector3d middle(0.5 * (ports.xMin + ports.xMax), 0.5 * (ports.yMin + ports.yMax), ports.z);
+        for (const Eigen::Vector3d &t : targets)
+            bulge = std::max(bulge, sagitta(radius, std::min((t - middle).norm(), 2.0 * radius)));
+        ContinuousBound result;
+        // Boxes whose bound comes within the tolerance of the incumbent are dropped; the least of
+        // their bounds stays part of the answer.
+        const double cutoff =
+            std::isfinite(incumbent) ? incumbent - settings.relativeGap * std::abs(incumbent) : incumbent;
+        double dropped = incumbent;
+        std::priority_queue<Cell, std::vector<Cell>, Later> open;
+        auto keep = [&](const Cell &cell) {
+            if (cell.bound < cutoff)
+                open.push(cell);
+            else
+                dropped = std::min(dropped, cell.bound);
+        };
+        Cell whole{ports.xMin, ports.xMax, ports.yMin, ports.yMax, -kPi, kPi};
+        whole.bound = boundOf(whole);
+        whole.id = result.cells++;
+        keep(whole);
+        while (!open.empty() && result.cells + 2 <= settings.maxCells)
+        {
+            const Cell cell = open.top();
+            open.pop();
+            const double wx = cell.x1 - cell.x0, wy = cell.y1 - cell.y0, wa = bulge * (cell.a1 - cell.a0);
+            Cell low = cell, high = cell;
+            if (wx >= wy && wx >= wa)
+                low.x1 = high.x0 = 0.5 * (cell.x0 + cell.x1);
+            else if (wy >= wa)
+                low.y1 = high.y0 = 0.5 * (cell.y0 + cell.y1);
+            else
+                low.a1 = high.a0 = 0.5 * (cell.a0 + cell.a1);
+            for (Cell *child : {&low, &high})
+            {
+                // A child is inside its parent: its bound is at least the parent's.
+                child->bound = std::max(cell.bound, boundOf(*child));
+                child->id = result.cells++;
+                keep(*child);
+            }
+        }
+        // Every box left open has a bound at least the top's.
+        result.closed = open.empty();
+        result.lowerBound = std::min(dropped, open.empty() ? incumbent : open.top().bound);
+        return result;
+    }
+}  // namespace needleplan
