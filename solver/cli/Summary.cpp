@@ -232,6 +232,17 @@ namespace needleplan
             out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "
                 << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4) << " -> refined "
                 << fixed(solution.plan.tissueDamage, 6) << " at " << tuple(solution.plan.port, 4) << "\n";
+        if (problem.refine && solution.plan.feasible && solution.certificate)
+        {
+            // The certificate bounds the optimum from below, so the gap over it bounds how far
+            // above the continuous optimum the plan can be.
+            const ContinuousBound &bound = *solution.certificate;
+            const double gap = 100.0 * (solution.plan.tissueDamage - bound.lowerBound) / bound.lowerBound;
+            out << "  certificate: no plan from the port rectangle, at any rotation, in any order has damage "
+                   "below "
+                << fixed(bound.lowerBound, 6) << " (" << bound.cells << " cells" << (bound.closed ? ", closed" : "")
+                << "): within " << fixed(gap, 2) << " % of the continuous optimum\n";
+        }
         printBaselines(out, solution, ref);
         printClearances(out, problem, solution.plan);
     }

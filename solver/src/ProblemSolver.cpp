@@ -65,6 +65,8 @@ namespace needleplan
                 refinement.threads = threads;
                 const Refinement refined = refineGridOptimum(search, solution.search, problem.ports, refinement);
                 solution.plan = Plan::fromChain(refined.chain);
+                if (refined.certified)
+                    solution.certificate = ContinuousBound{refined.lowerBound, refined.boundCells, refined.boundClosed};
             }
             if ((problem.treeOfArcs || problem.intermediateTurns > 0) && solution.plan.feasible)
                 solution.patternPlan = solution.search.bestPattern

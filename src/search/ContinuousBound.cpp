@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 
@@ -47,9 +48,19 @@ namespace needleplan
         class CellBound
         {
         public:
-            CellBound(double radius, const std::vector<Eigen::Vector3d> &targets, double z)
-              : radius_(radius), targets_(targets), z_(z)
+            CellBound(double radius, const std::vector<Eigen::Vector3d> &targets, const Eigen::Vector3d &middle)
+              : radius_(radius), targets_(targets), z_(middle.z())
             {
+                // Per first target, a unit reference direction across the chord from the middle
+                // of the rectangle: x, or y where x runs (nearly) along that chord.
+                for (const Eigen::Vector3d &t : targets_)
+                {
+                    const Eigen::Vector3d u = (t - middle).normalized();
+                    Eigen::Vector3d a = Eigen::Vector3d::UnitX() - u.x() * u;
+                    if (a.norm() < 0.5)
+                        a = Eigen::Vector3d::UnitY() - u.y() * u;
+                    reference_.push_back(a.normalized());
+                }
             }
 
             /** The least damage any chain from a (port, rotation) of \e cell can have. */
@@ -96,32 +107,78 @@ namespace needleplan
                 std::vector<double> free(remaining.size());
                 for (std::size_t i = 0; i < remaining.size(); ++i)
                     free[i] = chord.distanceTo(remaining[i]) - rho - hMax;
-                double least = kInfinity;
-                for (std::size_t s = 0; s < targets_.size(); ++s)
+                // The rotation is measured from the reference direction fixed for t (not the
+                // search's, which follows the second target): it turns little with the port, so
+                // the arcs of a box stray little from its middle one.
+                std::vector<double> toSet = free;
+                std::optional<Arc> middle;
+                Stray stray;
+                if (d0 > 0.0 && d0 <= 2.0 * r)
                 {
-                    if (s == f)
-                        continue;
-                    std::vector<double> toSet = free;
-                    if (d0 > 0.0 && d0 <= 2.0 * r)
-                    {
-                        const double stray = strayOf(p0, rho, delta, d0, dMax, hMax, t, targets_[s]);
-                        const Arc middle = FirstArcFamily(p0, t, r, targets_[s]).arcAt(0.5 * (cell.a0 + cell.a1));
-                        for (std::size_t i = 0; i < remaining.size(); ++i)
-                            toSet[i] = std::max(toSet[i], middle.distanceTo(remaining[i]) - stray);
-                    }
-                    for (double &d : toSet)
-                        d = std::max(0.0, d - kRoundOff);
-                    least = std::min(least, first + remainingDamageBoundFromDistances(toSet, remaining));
+                    stray = strayOf(p0, rho, delta, d0, dMax, hMax, t, reference_[f]);
+                    middle = FirstArcFamily(p0, t, r, p0 + reference_[f]).arcAt(0.5 * (cell.a0 + cell.a1));
+                    // A first arc must leave the port into the tissue (heading z > 0): where none
+                    // of the box's can, the box has no chain to t first.
+                    if (middle->e2.z() + stray.heading <= 0.0)
+                        return kInfinity;
+                    for (std::size_t i = 0; i < remaining.size(); ++i)
+                        toSet[i] = std::max(toSet[i], middle->distanceTo(remaining[i]) - stray.point);
                 }
-                return least;
+                for (double &d : toSet)
+                    d = std::max(0.0, d - kRoundOff);
+                const double rest = remainingDamageBoundFromDistances(toSet, remaining);
+                // The order's second target is reached by one arc from the first: the least
+                // over the second targets of its bound.
+                double second = kInfinity;
+                for (std::size_t s = 0; s < targets_.size() && middle; ++s)
+                    if (s != f)
+                        second = std::min(second, secondArcBound(*middle, stray, targets_[s]));
+                return first + std::max(rest, middle ? second - kRoundOff : 0.0);
             }
 
-            /** A bound on the distance from any first arc of the box (port p within rho of p0,
-                rotation within delta of the middle one) to the middle arc, point by point at
-                the same fraction of the chord: rho + |g - g0| + h0 |w - w0| (docs/algorithms.md,
-                "The certificate"). */
-            double strayOf(const Eigen::Vector3d &p0, double rho, double delta, double d0, double dMax,
-                           double hMax, const Eigen::Vector3d &t, const Eigen::Vector3d &reference) const
+            /** How far any first arc of the box strays from the box's middle arc, point by point
+                at the same fraction of the chord: in position, and in heading (a bound on the
+                distance between the unit headings). */
+            struct Stray
+            {
+                double point{0.0};
+                double heading{2.0};
+            };
+
+            /** A bound on the length of the arc that reaches the order's second target \e s: it
+                leaves some point P of the first arc along the heading e there, so it is 2 R beta
+                with beta the angle between e and s - P, and |s - P| = 2 R sin beta; its length is
+                at least 2 R max(beta, asin(|s - P| / 2R)) for the least of that over P. Bounded on
+                pieces of the middle arc, each widened by the piece's own extent and the stray. */
+            double secondArcBound(const Arc &middle, const Stray &stray, const Eigen::Vector3d &s) const
+            {
+                constexpr int kPieces = 16;
+                const double r = radius_;
+                const double half = 0.5 * middle.angle / kPieces;  // a piece's half-width in angle
+                const double headingStray = 2.0 * std::asin(std::min(1.0, 0.5 * stray.heading)) + half;
+                double least = kInfinity;
+                for (int j = 0; j < kPieces; ++j)
+                {
+                    const double at = (2 * j + 1) * half;
+                    const Eigen::Vector3d towards = s - middle.pointAt(at);
+                    const Eigen::Vector3d heading = middle.headingAt(at);
+                    const double chord = towards.norm();
+                    const double moved = stray.point + r * half;  // a point of the piece moves this far
+                    const double beta = std::atan2(heading.cross(towards).norm(), heading.dot(towards));
+                    const double turned = headingStray + (moved < chord ? std::asin(moved / chord) : kPi);
+                    const double chordLow = std::max(0.0, chord - moved);
+                    const double length =
+                        2.0 * r * std::max(beta - turned, std::asin(std::min(1.0, chordLow / (2.0 * r))));
+                    least = std::min(least, length);
+                }
+                return std::max(0.0, least);
+            }
+
+            /** The stray of strayOf: in position rho + |g - g0| + h0 |w - w0|, in heading the
+                change of e(x) = (sqrt(R^2 - x^2) u + x w) / R (docs/algorithms.md, "The
+                certificate"). */
+            Stray strayOf(const Eigen::Vector3d &p0, double rho, double delta, double d0, double dMax,
+                           double hMax, const Eigen::Vector3d &t, const Eigen::Vector3d &a) const
             {
                 const double r = radius_;
                 // The bulge g(lambda d) changes with the chord by at most (d/4)/sqrt(R^2 - d^2/4).
@@ -129,20 +186,28 @@ namespace needleplan
                 const double dg = std::min(hMax, rho * slope);
                 const Eigen::Vector3d u0 = (t - p0) / d0;
                 const double du = std::min(2.0, 2.0 * rho / d0);
-                const Eigen::Vector3d q0 = reference - p0;
-                const Eigen::Vector3d n0 = q0 - q0.dot(u0) * u0;
-                const double dn = 2.0 * rho + (2.0 * q0.norm() + rho) * du;
+                // v = n / |n| with n = a - (a.u) u, so |n - n0| <= 2 |u - u0|.
+                const Eigen::Vector3d n0 = a - a.dot(u0) * u0;
+                const double dn = 2.0 * du;
                 // FirstArcFamily falls back to another reference direction near the chord's line:
-                // only when the box keeps clear of it is the reference direction continuous.
-                const double clear = 1e-9 * std::max(q0.norm() + rho, r);
-                const double dv = n0.norm() - dn > clear ? std::min(2.0, 2.0 * dn / n0.norm()) : 2.0;
+                // only where n keeps clear of 0 over the box is the reference continuous.
+                const double dv = n0.norm() - dn > 1e-9 * std::max(1.0, r) ? std::min(2.0, 2.0 * dn / n0.norm()) : 2.0;
                 const double dw = std::min(2.0, std::min(2.0, delta) + 2.0 * dv + du);
-                return rho + dg + sagitta(r, d0) * dw;
+                Stray stray;
+                stray.point = rho + dg + sagitta(r, d0) * dw;
+                // x = lambda d moves by at most rho / 2; sqrt(R^2 - x^2) by at most that times
+                // x / sqrt(R^2 - x^2) <= (dMax / 2) / sqrt(R^2 - dMax^2 / 4).
+                const double dx = 0.5 * rho;
+                const double dRoot = dMax < 2.0 * r ? std::min(r, dx * 0.5 * dMax / std::sqrt(r * r - 0.25 * dMax * dMax))
+                                                    : r;
+                stray.heading = std::min(2.0, (dRoot + r * du + dx + 0.5 * d0 * dw) / r);
+                return stray;
             }
 
             double radius_;
             const std::vector<Eigen::Vector3d> &targets_;
             double z_;
+            std::vector<Eigen::Vector3d> reference_;
         };
     }  // namespace
 
@@ -152,11 +217,11 @@ namespace needleplan
     {
         if (!(radius > 0.0) || targets.empty())
             throw std::invalid_argument("continuousLowerBound: a radius > 0 and at least one target are needed");
-        const CellBound boundOf(radius, targets, ports.z);
+        const Eigen::Vector3d middle(0.5 * (ports.xMin + ports.xMax), 0.5 * (ports.yMin + ports.yMax), ports.z);
+        const CellBound boundOf(radius, targets, middle);
         // Which side to halve: the one along which the box's arcs stray most, a rotation
         // weighed by how far a typical first arc bulges from its chord.
         double bulge = 0.0;
-        const Eigen::Vector3d middle(0.5 * (ports.xMin + ports.xMax), 0.5 * (ports.yMin + ports.yMax), ports.z);
         for (const Eigen::Vector3d &t : targets)
             bulge = std::max(bulge, sagitta(radius, std::min((t - middle).norm(), 2.0 * radius)));
         ContinuousBound result;

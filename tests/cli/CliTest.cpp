@@ -851,6 +851,23 @@ namespace
         EXPECT_TRUE(report.ok) << report.summary();
     }
 
+    TEST(CliPlan, RefinementPrintsItsCertificateBesideThePlan)
+    {
+        // With search.refine the summary gives the certificate's bound and the gap to it; the
+        // plan file is the refined plan and replays.
+        const fs::path problem =
+            writeProblem(with("tissue", kTissue).set("search", R"({"rotation_samples": 36, "refine": true})"));
+        const SolvedFiles s = solve(problem, {"--quiet"});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        EXPECT_NE(s.run.out.find("Continuous refinement"), std::string::npos) << s.run.out;
+        EXPECT_NE(s.run.out.find("certificate: no plan from the port rectangle"), std::string::npos) << s.run.out;
+        EXPECT_NE(s.run.out.find("% of the continuous optimum"), std::string::npos) << s.run.out;
+        EXPECT_FALSE(hasNonFinite(s.run.out)) << s.run.out;
+        const replay::Report report =
+            replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+        EXPECT_TRUE(report.ok) << report.summary();
+    }
+
     TEST(CliPlan, ATenTargetSeedCloudIsPlannedByTheBeamSearchAndReplays)
     {
         // examples/seed_cloud_10.json on a coarser grid: ten targets go to the beam search.

@@ -36,6 +36,7 @@ TEST(Refinement, NeverWorseThanTheDescentOrTheGridAndTheSameOnAnyThreadCount)
         RefinementSettings one, two;
         one.threads = 1;
         two.threads = 2;
+        one.certificateCells = two.certificateCells = 0;  // the refinement alone (the certificate: below)
         const Refinement a = refineGridOptimum(search, grid, problem.ports, one);
         const Refinement b = refineGridOptimum(search, grid, problem.ports, two);
         EXPECT_LE(a.refinedDamage, descent.refinedDamage) << "seed " << seed;
@@ -121,6 +122,7 @@ TEST(Refinement, NoWorseThanADenseLatticeAndTheCertificateBelowEveryPlan)
         RefinementSettings one, two;
         one.threads = 1;
         two.threads = 2;
+        one.certificateCells = two.certificateCells = 4000;  // the test's time, not the bound's validity
         const Refinement refined = refineGridOptimum(search, grid, problem.ports, one);
         const std::optional<InsertionChain> lattice = denseLattice(search, problem.ports, *grid.best, 13);
         ASSERT_TRUE(lattice) << "seed " << seed;

@@ -71,6 +71,13 @@ TEST(Refinement, MovesExampleOneOffTheGridWithLessDamageAndTheSamePattern)
     const replay::Report report =
         replayLibraryPlan(solution.plan, replay::worldFromProblemFile(examplePath("paper_example1.json")));
     EXPECT_TRUE(report.ok) << report.summary();
+    // The certificate beside it: below the refined plan, above the first arc alone.
+    ASSERT_TRUE(solution.certificate);
+    EXPECT_LE(solution.certificate->lowerBound, solution.plan.tissueDamage);
+    EXPECT_GT(solution.certificate->lowerBound, 1.4);
+    // Without refinement, none.
+    problem.refine = false;
+    EXPECT_FALSE(solveProblem(problem, 2).certificate);
 }
 
 namespace

@@ -5,6 +5,7 @@
 #include "needleplan/plan/Problem.h"
 #include "needleplan/plan/ProblemValidation.h"
 #include "needleplan/plan/SolverFrame.h"
+#include "needleplan/search/ContinuousBound.h"
 #include "needleplan/search/IndependentInsertions.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/Refinement.h"
@@ -14,6 +15,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 
 namespace needleplan
 {
@@ -39,6 +41,10 @@ namespace needleplan
         IndependentInsertions flexibleBaseline;
         /** \brief One straight insertion per target, each from its own best port. */
         IndependentInsertions straightBaseline;
+        /** \brief With search.refine, one puncture, constant curvature, no template and no
+            intermediate turns: the refinement's certificate (ContinuousBound.h), a damage no plan
+            from the port rectangle at any rotation goes below. Unset otherwise. */
+        std::optional<ContinuousBound> certificate;
     };
 
     /** \brief Throws ProblemError, naming the field, if \e problem (built in code, not by the
