@@ -64,7 +64,8 @@ namespace
             continuousLowerBound(problem.radius, problem.targets, problem.ports, refined.refinedDamage, budget);
         const double boundTime = secondsSince(start);
         const double gap = 100.0 * (refined.refinedDamage - bound.lowerBound) / bound.lowerBound;
-        std::printf("| %-22s | %.5f (%.2f s) | %.5f (%.1f s) | %.5f (%.2f s) | %.5f (%.2f s) | %.5f (%.2f s%s) | %.1f %% |\n",
+        std::printf("| %-22s | %.5f (%.2f s) | %.5f (%.1f s) | %.5f (%.2f s) | %.5f (%.2f s) | %.5f (%.2f s%s) "
+                    "| %.1f %% |\n",
                     name.c_str(), grid.best->damage(), gridTime, damageOf(fineGrid.best), fineTime,
                     descent.refinedDamage, descentTime, refined.refinedDamage, refineTime, bound.lowerBound, boundTime,
                     bound.closed ? ", closed" : "", gap);

@@ -128,11 +128,11 @@ namespace needleplan
                     d = std::max(0.0, d - kRoundOff);
                 const double rest = remainingDamageBoundFromDistances(toSet, remaining);
                 // The order's second target is reached by one arc from the first: the least
-                // over the second targets of its bound.
+                // over the second targets of its bound, with the rest's.
                 double second = kInfinity;
                 for (std::size_t s = 0; s < targets_.size() && middle; ++s)
                     if (s != f)
-                        second = std::min(second, secondArcBound(*middle, stray, targets_[s]));
+                        second = std::min(second, secondArcBound(*middle, stray, f, s, toSet));
                 return first + std::max(rest, middle ? second - kRoundOff : 0.0);
             }
 
@@ -145,33 +145,61 @@ namespace needleplan
                 double heading{2.0};
             };
 
-            /** A bound on the length of the arc that reaches the order's second target \e s: it
-                leaves some point P of the first arc along the heading e there, so it is 2 R beta
-                with beta the angle between e and s - P, and |s - P| = 2 R sin beta; its length is
-                at least 2 R max(beta, asin(|s - P| / 2R)) for the least of that over P. Bounded on
-                pieces of the middle arc, each widened by the piece's own extent and the stray. */
-            double secondArcBound(const Arc &middle, const Stray &stray, const Eigen::Vector3d &s) const
+            /** A bound on the damage after the first arc when the order's second target is
+                targets_[s]. Its arc leaves some point P of the first arc along the heading e there,
+                so its length is 2 R beta with beta the angle between e and s - P, and |s - P| =
+                2 R sin beta: at least 2 R max(beta, asin(|s - P| / 2R)). It is a minor arc, so it
+                lies within the sagitta of its chord [P, s]; the arcs after it start on the first
+                arc or on it, so the Steiner-type bound of the rest takes each target's distance to
+                the first arc (\e toFirst, in the order of the targets but f) or to that chord
+                band. The least over pieces of the middle arc, each widened by its own extent and
+                the stray, of the second arc's bound plus the rest's. */
+            double secondArcBound(const Arc &middle, const Stray &stray, std::size_t f, std::size_t s,
+                                  const std::vector<double> &toFirst) const
             {
                 constexpr int kPieces = 16;
                 const double r = radius_;
+                const Eigen::Vector3d &target = targets_[s];
                 const double half = 0.5 * middle.angle / kPieces;  // a piece's half-width in angle
                 const double headingStray = 2.0 * std::asin(std::min(1.0, 0.5 * stray.heading)) + half;
+                const double moved = stray.point + r * half;  // a point of a piece moves at most this far
+                std::vector<Eigen::Vector3d> rest;
+                std::vector<double> toFirstOfRest;
+                for (std::size_t i = 0, k = 0; i < targets_.size(); ++i)
+                {
+                    if (i == f)
+                        continue;
+                    if (i != s)
+                    {
+                        rest.push_back(targets_[i]);
+                        toFirstOfRest.push_back(toFirst[k]);
+                    }
+                    ++k;
+                }
+                std::vector<double> toSet(rest.size());
                 double least = kInfinity;
                 for (int j = 0; j < kPieces; ++j)
                 {
                     const double at = (2 * j + 1) * half;
-                    const Eigen::Vector3d towards = s - middle.pointAt(at);
+                    const Eigen::Vector3d from = middle.pointAt(at);
+                    const Eigen::Vector3d towards = target - from;
                     const Eigen::Vector3d heading = middle.headingAt(at);
                     const double chord = towards.norm();
-                    const double moved = stray.point + r * half;  // a point of the piece moves this far
                     const double beta = std::atan2(heading.cross(towards).norm(), heading.dot(towards));
                     const double turned = headingStray + (moved < chord ? std::asin(moved / chord) : kPi);
                     const double chordLow = std::max(0.0, chord - moved);
-                    const double length =
-                        2.0 * r * std::max(beta - turned, std::asin(std::min(1.0, chordLow / (2.0 * r))));
-                    least = std::min(least, length);
+                    const double angle = std::max(beta - turned, std::asin(std::min(1.0, chordLow / (2.0 * r))));
+                    const double length = std::max(0.0, 2.0 * r * angle);
+                    if (!(length < least))
+                        continue;  // the rest only adds
+                    const double bulge = sagitta(r, std::min(2.0 * r, chord + moved));
+                    const Segment second{from, target};
+                    for (std::size_t k = 0; k < rest.size(); ++k)
+                        toSet[k] = std::max(0.0, std::min(toFirstOfRest[k],
+                                                          second.distanceTo(rest[k]) - moved - bulge - kRoundOff));
+                    least = std::min(least, length + remainingDamageBoundFromDistances(toSet, rest));
                 }
-                return std::max(0.0, least);
+                return least;
             }
 
             /** The stray of strayOf: in position rho + |g - g0| + h0 |w - w0|, in heading the
@@ -191,15 +219,16 @@ namespace needleplan
                 const double dn = 2.0 * du;
                 // FirstArcFamily falls back to another reference direction near the chord's line:
                 // only where n keeps clear of 0 over the box is the reference continuous.
-                const double dv = n0.norm() - dn > 1e-9 * std::max(1.0, r) ? std::min(2.0, 2.0 * dn / n0.norm()) : 2.0;
+                const bool clear = n0.norm() - dn > 1e-9 * std::max(1.0, r);
+                const double dv = clear ? std::min(2.0, 2.0 * dn / n0.norm()) : 2.0;
                 const double dw = std::min(2.0, std::min(2.0, delta) + 2.0 * dv + du);
                 Stray stray;
                 stray.point = rho + dg + sagitta(r, d0) * dw;
                 // x = lambda d moves by at most rho / 2; sqrt(R^2 - x^2) by at most that times
                 // x / sqrt(R^2 - x^2) <= (dMax / 2) / sqrt(R^2 - dMax^2 / 4).
                 const double dx = 0.5 * rho;
-                const double dRoot = dMax < 2.0 * r ? std::min(r, dx * 0.5 * dMax / std::sqrt(r * r - 0.25 * dMax * dMax))
-                                                    : r;
+                const double dRoot =
+                    dMax < 2.0 * r ? std::min(r, dx * 0.5 * dMax / std::sqrt(r * r - 0.25 * dMax * dMax)) : r;
                 stray.heading = std::min(2.0, (dRoot + r * du + dx + 0.5 * d0 * dw) / r);
                 return stray;
             }

@@ -206,8 +206,9 @@ namespace needleplan
         /** A compass search from \e start in its order: the 26 moves to the corners, edges and
             faces of a cube of the current step about the best point are all tried, the best valid
             improvement taken (ties to the first move, so it is fixed); with none, the step
-            halves, down to \e finest grid steps or until \e evaluations are spent. Only valid chains are ever accepted, so it walks
-            along a feasibility edge the simplex stalls at, never across it. */
+            halves, down to \e finest grid steps or until \e evaluations are spent. Only valid
+            chains are ever accepted, so it walks along a feasibility edge the simplex stalls at,
+            never across it. */
         LocalResult compassSearch(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &start,
                                   double initial, double finest, unsigned evaluations)
         {
@@ -235,8 +236,9 @@ namespace needleplan
                                     moved = true;
                                     held = held || !(unit[c] > 0.0);  // a coordinate of one grid column
                                 }
-                            if (!moved || held || result.evaluations >= evaluations || trial[0] < ports.xMin || trial[0] > ports.xMax || trial[1] < ports.yMin ||
-                                trial[1] > ports.yMax)
+                            const bool outside = trial[0] < ports.xMin || trial[0] > ports.xMax ||
+                                                 trial[1] < ports.yMin || trial[1] > ports.yMax;
+                            if (!moved || held || outside || result.evaluations >= evaluations)
                                 continue;
                             ++result.evaluations;
                             auto chain = search.bestChainAt(Eigen::Vector3d(trial[0], trial[1], ports.z), start.order,

@@ -122,7 +122,7 @@ TEST(Refinement, NoWorseThanADenseLatticeAndTheCertificateBelowEveryPlan)
         RefinementSettings one, two;
         one.threads = 1;
         two.threads = 2;
-        one.certificateCells = two.certificateCells = 4000;  // the test's time, not the bound's validity
+        one.certificateCells = two.certificateCells = 2000;  // the test's time, not the bound's validity
         const Refinement refined = refineGridOptimum(search, grid, problem.ports, one);
         const std::optional<InsertionChain> lattice = denseLattice(search, problem.ports, *grid.best, 13);
         ASSERT_TRUE(lattice) << "seed " << seed;
