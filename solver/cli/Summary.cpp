@@ -232,7 +232,8 @@ namespace needleplan
             out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "
                 << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4) << " -> refined "
                 << fixed(solution.plan.tissueDamage, 6) << " at " << tuple(solution.plan.port, 4) << "\n";
-        if (problem.refine && solution.plan.feasible && solution.certificate)
+        const bool certified = solution.certificate && solution.certificate->lowerBound > 0.0;
+        if (problem.refine && solution.plan.feasible && certified)
         {
             // The certificate bounds the optimum from below, so the gap over it bounds how far
             // above the continuous optimum the plan can be.

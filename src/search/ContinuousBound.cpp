@@ -63,17 +63,20 @@ namespace needleplan
                 }
             }
 
-            /** The least damage any chain from a (port, rotation) of \e cell can have. */
-            double operator()(const Cell &cell) const
+            /** The least damage any chain from a (port, rotation) of \e cell can have, or at
+                least \e cutoff (the caller drops the box then). */
+            double operator()(const Cell &cell, double cutoff) const
             {
-                double least = kInfinity;
+                double least = cutoff;
                 for (std::size_t f = 0; f < targets_.size(); ++f)
-                    least = std::min(least, firstTargetBound(cell, f));
+                    least = std::min(least, firstTargetBound(cell, f, least));
                 return least;
             }
 
         private:
-            double firstTargetBound(const Cell &cell, std::size_t f) const
+            /** The bound for chains with targets_[f] first; anything at least \e enough is
+                as good as \e enough to the caller, so the costly part is skipped there. */
+            double firstTargetBound(const Cell &cell, std::size_t f, double enough) const
             {
                 const double r = radius_;
                 const Eigen::Vector3d &t = targets_[f];
@@ -127,12 +130,14 @@ namespace needleplan
                 for (double &d : toSet)
                     d = std::max(0.0, d - kRoundOff);
                 const double rest = remainingDamageBoundFromDistances(toSet, remaining);
+                if (!(first + rest < enough))
+                    return first + rest;
                 // The order's second target is reached by one arc from the first: the least
                 // over the second targets of its bound, with the rest's.
-                double second = kInfinity;
+                double second = enough - first;
                 for (std::size_t s = 0; s < targets_.size() && middle; ++s)
                     if (s != f)
-                        second = std::min(second, secondArcBound(*middle, stray, f, s, toSet));
+                        second = std::min(second, secondArcBound(*middle, stray, f, s, toSet, second));
                 return first + std::max(rest, middle ? second - kRoundOff : 0.0);
             }
 
@@ -153,9 +158,10 @@ namespace needleplan
                 arc or on it, so the Steiner-type bound of the rest takes each target's distance to
                 the first arc (\e toFirst, in the order of the targets but f) or to that chord
                 band. The least over pieces of the middle arc, each widened by its own extent and
-                the stray, of the second arc's bound plus the rest's. */
+                the stray, of the second arc's bound plus the rest's; or \e enough if that is less
+                (the pieces that cannot go below it are skipped). */
             double secondArcBound(const Arc &middle, const Stray &stray, std::size_t f, std::size_t s,
-                                  const std::vector<double> &toFirst) const
+                                  const std::vector<double> &toFirst, double enough) const
             {
                 constexpr int kPieces = 16;
                 const double r = radius_;
@@ -177,7 +183,7 @@ namespace needleplan
                     ++k;
                 }
                 std::vector<double> toSet(rest.size());
-                double least = kInfinity;
+                double least = enough;
                 for (int j = 0; j < kPieces; ++j)
                 {
                     const double at = (2 * j + 1) * half;
@@ -267,7 +273,7 @@ namespace needleplan
                 dropped = std::min(dropped, cell.bound);
         };
         Cell whole{ports.xMin, ports.xMax, ports.yMin, ports.yMax, -kPi, kPi};
-        whole.bound = boundOf(whole);
+        whole.bound = boundOf(whole, cutoff);
         whole.id = result.cells++;
         keep(whole);
         while (!open.empty() && result.cells + 2 <= settings.maxCells)
@@ -285,7 +291,7 @@ namespace needleplan
             for (Cell *child : {&low, &high})
             {
                 // A child is inside its parent: its bound is at least the parent's.
-                child->bound = std::max(cell.bound, boundOf(*child));
+                child->bound = std::max(cell.bound, boundOf(*child, cutoff));
                 child->id = result.cells++;
                 keep(*child);
             }

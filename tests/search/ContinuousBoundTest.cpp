@@ -69,7 +69,7 @@ TEST(ContinuousBound, OneTargetIsTheFirstArcFromTheNearestPort)
         continuousLowerBound(radius, targets, ports, exact, ContinuousBoundSettings{2000, 1e-9});
     EXPECT_TRUE(closed.closed);
     EXPECT_LE(closed.lowerBound, exact);
-    EXPECT_GE(closed.lowerBound, exact * (1.0 - 1e-9));
+    EXPECT_GE(closed.lowerBound, exact * (1.0 - 2e-9));  // to the relative gap, and round-off
 }
 
 TEST(ContinuousBound, BadInputIsRefused)

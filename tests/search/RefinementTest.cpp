@@ -1,5 +1,6 @@
-// The refinement off the grid (search.refine): NLopt's subplex from several starts against the
-// cyclic coordinate descent it starts from, the grid, one and two threads; every refined plan is
+// The refinement off the grid (search.refine): NLopt's subplex from several starts and the polish
+// against the cyclic coordinate descent it starts from, the grid, a dense lattice about the grid
+// optimum, one and two threads; the certificate below every plan found; every refined plan is
 // replayed independently.
 #include "needleplan/plan/Plan.h"
 #include "needleplan/plan/ProblemWriter.h"

@@ -13,7 +13,7 @@ namespace needleplan
     struct ContinuousBoundSettings
     {
         /** \brief Cells of (port, rotation) bounded before it stops; the bound reached is valid. */
-        std::size_t maxCells{20000};
+        std::size_t maxCells{5000};
         /** \brief Boxes bounded within this fraction of the incumbent are not split further. */
         double relativeGap{1e-9};
     };

@@ -50,7 +50,7 @@ namespace needleplan
         /** \brief The compass search's last step, in grid steps (and rotation steps). */
         double finestStep{1e-7};
         /** \brief Cell budget of the certificate (ContinuousBoundSettings::maxCells); 0: none. */
-        std::size_t certificateCells{20000};
+        std::size_t certificateCells{5000};
         /** \brief Worker threads for the starts (the result does not depend on it); 0: one per
             hardware thread. */
         unsigned threads{1};
