@@ -106,8 +106,8 @@ namespace
 }  // namespace
 
 // The test: the refinement reaches at least the best point of a dense lattice of ±1 grid
-// step and ±1 rotation step about the grid optimum (13 points per axis, finer than and not nested in
-// the refinement's own 5-point lattice), and the certificate is below every plan found.
+// step and ±1 rotation step about the grid optimum (13 points per axis: it holds the refinement's own
+// 5-point lattice, and 2,072 points more), and the certificate is below every plan found.
 TEST(Refinement, NoWorseThanADenseLatticeAndTheCertificateBelowEveryPlan)
 {
     int compared = 0, closer = 0;
