@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <stdexcept>
 
 namespace needleplan
 {
@@ -174,5 +175,17 @@ namespace needleplan
         Terminals terminals = terminalsOf(targets, remaining);
         return boundOver(terminals, reachable.empty() && straight.empty(),
                          [&](const Eigen::Vector3d &p) { return reachFromSet(reachable, straight, p, radius); });
+    }
+
+    double remainingDamageBoundFromDistances(const std::vector<double> &toSet,
+                                             const std::vector<Eigen::Vector3d> &remaining)
+    {
+        if (toSet.size() != remaining.size())
+            throw std::invalid_argument("remainingDamageBoundFromDistances: one distance per target is needed");
+        Terminals terminals = terminalsOf(remaining);
+        if (terminals.size() == 0)
+            return 0.0;
+        std::copy(toSet.begin(), toSet.begin() + std::ptrdiff_t(terminals.size()), terminals.toSet());
+        return steinerBound(terminals);
     }
 }  // namespace needleplan

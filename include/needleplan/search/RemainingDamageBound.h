@@ -44,6 +44,12 @@ namespace needleplan
     /** \brief curvatureAwareDamageBound over the \e targets whose bit is set in \e remaining. */
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                      const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius);
+    /** \brief The same bound from each remaining target's distance to the reachable set, or any
+        lower bound on it, \e toSet[i] for \e remaining[i]: the bound does not increase when a
+        distance decreases, so lower bounds on the distances give a lower bound (the certificate
+        of ContinuousBound.h). */
+    double remainingDamageBoundFromDistances(const std::vector<double> &toSet,
+                                             const std::vector<Eigen::Vector3d> &remaining);
 }  // namespace needleplan
 
 #endif
