@@ -5,10 +5,7 @@
 // of one n come from the same run, so their ratios are comparable on a noisy machine.
 //
 // Usage: order_search_benchmark [--min-targets 3] [--max-targets 12] [--seeds 3] [--grid 5]
-//        [--rotations 61] [--spheres 0] [--exhaustive-up-to 5] [--exact-up-to 8] [--plain-bounds-up-to 8]
-//        [--beam-width 1024] [--threads 2]
-// "Without curvature bounds" is branch and bound with SearchSettings::curvatureBounds off, timed in
-// the same run: what the curvature-aware bounds save (the answers must be equal, or it says so).
+//        [--rotations 61] [--spheres 0] [--exhaustive-up-to 5] [--exact-up-to 8] [--beam-width 1024] [--threads 2]
 #include "needleplan/plan/RandomProblem.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/solver/ProblemSolver.h"
@@ -34,7 +31,7 @@ namespace
     {
         std::size_t minTargets{3}, maxTargets{12};
         unsigned seeds{3}, grid{5}, rotations{61}, beamWidth{1024}, threads{2};
-        std::size_t spheres{0}, exhaustiveUpTo{5}, exactUpTo{8}, plainUpTo{8};
+        std::size_t spheres{0}, exhaustiveUpTo{5}, exactUpTo{8};
     };
 
     struct Run
@@ -44,12 +41,11 @@ namespace
         bool ran{false};
     };
 
-    Run solve(const Problem &problem, OrderSearch mode, const Options &options, bool curvatureBounds = true)
+    Run solve(const Problem &problem, OrderSearch mode, const Options &options)
     {
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
         SearchSettings settings = settingsFor(problem, options.threads);
         settings.orderSearch = mode;
-        settings.curvatureBounds = curvatureBounds;
         settings.beamWidth = options.beamWidth;
         const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
         const auto start = std::chrono::steady_clock::now();
@@ -89,8 +85,6 @@ namespace
             "rotations", po::value(&o.rotations)->default_value(61))("spheres", po::value(&o.spheres)->default_value(0))(
             "exhaustive-up-to", po::value(&o.exhaustiveUpTo)->default_value(5))(
             "exact-up-to", po::value(&o.exactUpTo)->default_value(8))(
-            "plain-bounds-up-to", po::value(&o.plainUpTo)->default_value(8),
-            "also time branch and bound without the curvature-aware bounds up to this n")(
             "beam-width", po::value(&o.beamWidth)->default_value(1024))("threads", po::value(&o.threads)->default_value(2));
         po::variables_map vm;
         po::store(po::parse_command_line(argc, argv, description), vm);
@@ -111,14 +105,13 @@ int main(int argc, char **argv)
                 "%u threads\n(times are medians in seconds; damage is the median best; gap = beam / exact - 1)\n\n",
                 options.seeds, options.grid, options.grid, options.rotations, options.spheres, options.beamWidth,
                 options.threads);
-    std::printf("| n | exhaustive s | branch & bound s | B&B without curvature bounds s | their speed-up | beam s | "
-                "B&B / exhaustive | beam / B&B | damage (exact) | damage (beam) | gap median | gap max | "
-                "beam optimal |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| n | exhaustive s | branch & bound s | beam s | B&B / exhaustive | beam / B&B | damage (exact) | "
+                "damage (beam) | gap median | gap max | beam optimal |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t n = options.minTargets; n <= options.maxTargets; ++n)
     {
         std::vector<double> exhaustiveTimes, exactTimes, beamTimes, exactDamages, beamDamages, gaps;
-        std::vector<double> exactOverExhaustive, beamOverExact, plainTimes, plainOverExact;
+        std::vector<double> exactOverExhaustive, beamOverExact;
         unsigned optimal = 0, compared = 0;
         for (unsigned s = 1; s <= options.seeds; ++s)
         {
@@ -138,15 +131,6 @@ int main(int argc, char **argv)
                 exactTimes.push_back(exact.seconds);
                 exactDamages.push_back(exact.damage);
                 beamOverExact.push_back(beam.seconds / exact.seconds);
-                if (n <= options.plainUpTo)
-                {
-                    const Run plain = solve(problem, OrderSearch::BranchAndBound, options, false);
-                    plainTimes.push_back(plain.seconds);
-                    plainOverExact.push_back(plain.seconds / exact.seconds);
-                    if (plain.damage != exact.damage)
-                        std::printf("MISMATCH n=%zu seed=%u: curvature-aware bounds %.17g, without %.17g\n", n, s,
-                                    exact.damage, plain.damage);
-                }
                 if (std::isfinite(exact.damage))
                 {
                     ++compared;
@@ -166,9 +150,8 @@ int main(int argc, char **argv)
         }
         const double gapMax = gaps.empty() ? std::numeric_limits<double>::quiet_NaN()
                                            : *std::max_element(gaps.begin(), gaps.end());
-        std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
+        std::printf("| %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", n,
                     cell(median(exhaustiveTimes), "%.3f").c_str(), cell(median(exactTimes), "%.3f").c_str(),
-                    cell(median(plainTimes), "%.3f").c_str(), cell(median(plainOverExact), "%.2fx").c_str(),
                     cell(median(beamTimes), "%.3f").c_str(), cell(median(exactOverExhaustive), "%.3f").c_str(),
                     cell(median(beamOverExact), "%.3f").c_str(), cell(median(exactDamages), "%.4f").c_str(),
                     cell(median(beamDamages), "%.4f").c_str(), cell(100.0 * median(gaps), "%.2f%%").c_str(),
