@@ -7,6 +7,15 @@ namespace needleplan
 {
     double wrapToTwoPi(double a)
     {
+        // fmod is exact and returns a itself when |a| < 2 pi: skip it there (the same double;
+        // the turning points' closed form wraps millions of angles already in range).
+        if (std::abs(a) < 2.0 * kPi)
+        {
+            if (!(a < 0.0))
+                return a;
+            const double shifted = a + 2.0 * kPi;
+            return shifted >= 2.0 * kPi ? 0.0 : shifted;
+        }
         double w = std::fmod(a, 2.0 * kPi);
         if (w < 0.0)
             w += 2.0 * kPi;

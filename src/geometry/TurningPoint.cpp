@@ -20,21 +20,9 @@ namespace needleplan
 
         /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
             at both ends); returns a negative value otherwise. */
-        /** wrapToTwoPi(a), the same double, without fmod where it would return \e a itself. */
-        double quickWrapToTwoPi(double a)
+        double onArcParameter(double s, double angle)
         {
-            // fmod(a, 2 pi) is exact and returns a itself when |a| < 2 pi.
-            if (!(std::abs(a) < 2.0 * kPi))
-                return wrapToTwoPi(a);
-            if (!(a < 0.0))
-                return a;
-            const double w = a + 2.0 * kPi;
-            return w >= 2.0 * kPi ? 0.0 : w;
-        }
-
-        double onArcParameter(double s, double angle, bool quick = false)
-        {
-            const double w = quick ? quickWrapToTwoPi(s) : wrapToTwoPi(s);
+            const double w = wrapToTwoPi(s);
             if (w <= angle)
                 return w;
             if (w <= angle + kEndTolerance)
@@ -172,8 +160,8 @@ namespace needleplan
                 }
                 const double delta = std::acos(std::clamp(cosU, -1.0, 1.0));
                 const double psi = std::atan2(y, x);
-                double roots[2] = {onArcParameter(psi - delta, arc.angle, screen),
-                                   onArcParameter(psi + delta, arc.angle, screen)};
+                double roots[2] = {onArcParameter(psi - delta, arc.angle),
+                                   onArcParameter(psi + delta, arc.angle)};
                 const bool single = delta == 0.0 || delta == kPi;
                 if (single)
                     roots[1] = -1.0;

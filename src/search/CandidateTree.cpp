@@ -66,50 +66,54 @@ namespace needleplan::detail
             return !limits.maxLength || cost <= *limits.maxLength;
         }
 
-        /** wrapToTwoPi(a), the same double, without fmod where it would return \e a itself. */
-        double wrapTwoPi(double a)
+        /** turningPointAt()'s first steps at \e s, by the very same operations, with the sine
+            and cosine of \e s computed once (Arc::pointAt() and headingAt() spelled out): the
+            point and heading there, and the target's offset along (a) and across (b, across)
+            the heading. False where turningPointAt() fails (the target on the heading line). */
+        struct TurnOffset
         {
-            // fmod(a, 2 pi) is exact and returns a itself when |a| < 2 pi.
-            if (!(std::abs(a) < 2.0 * kPi))
-                return wrapToTwoPi(a);
-            if (!(a < 0.0))
-                return a;
-            const double w = a + 2.0 * kPi;
-            return w >= 2.0 * kPi ? 0.0 : w;
+            double cosS{0.0}, sinS{0.0};
+            Eigen::Vector3d point, heading, across;
+            double a{0.0}, b{0.0};
+        };
+
+        bool turnOffsetAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurnOffset &t)
+        {
+            t.cosS = std::cos(s);
+            t.sinS = std::sin(s);
+            t.point = arc.center + arc.radius * (arc.e1 * t.cosS + arc.e2 * t.sinS);
+            t.heading = -arc.e1 * t.sinS + arc.e2 * t.cosS;
+            const Eigen::Vector3d d = target - t.point;
+            t.a = d.dot(t.heading);
+            t.across = d - t.a * t.heading;
+            t.b = t.across.norm();
+            return t.b > 1e-14 * std::max(d.norm(), arc.radius);
         }
 
         /** turningPointAt(arc, s, target, out) by the very same operations but the spin, which is
-            left unknown, with the sine and cosine of \e s computed once (Arc::pointAt() and
-            headingAt() spelled out), and the cosine and sine of the new arc's angle for the
-            screen of its own turning points. */
+            left unknown, and the cosine and sine of the new arc's angle for the screen of its
+            own turning points. */
         bool fastTurningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out,
                                 double &endCos, double &endSin, double &cosS, double &sinS)
         {
-            const double c = std::cos(s);
-            const double sn = std::sin(s);
-            const double r = arc.radius;
-            const Eigen::Vector3d point = arc.center + arc.radius * (arc.e1 * c + arc.e2 * sn);
-            const Eigen::Vector3d heading = -arc.e1 * sn + arc.e2 * c;
-            const Eigen::Vector3d d = target - point;
-            const double a = d.dot(heading);
-            const Eigen::Vector3d across = d - a * heading;
-            const double b = across.norm();
-            if (!(b > 1e-14 * std::max(d.norm(), r)))
+            TurnOffset t;
+            if (!turnOffsetAt(arc, s, target, t))
                 return false;
-            const Eigen::Vector3d m = across / b;
+            const double r = arc.radius;
+            const Eigen::Vector3d m = t.across / t.b;
             out.s = s;
             out.next.radius = r;
-            out.next.center = point + r * m;
+            out.next.center = t.point + r * m;
             out.next.e1 = -m;
-            out.next.e2 = heading;
-            out.next.angle = wrapTwoPi(std::atan2(a, r - b));
+            out.next.e2 = t.heading;
+            out.next.angle = wrapToTwoPi(std::atan2(t.a, r - t.b));
             out.spin = CandidateTree::kUnknown;  // only a winning chain needs it: completeSpins()
-            const double h = std::hypot(a, r - b);
+            const double h = std::hypot(t.a, r - t.b);
             out.residual = std::abs(h - r);
-            endCos = (r - b) / h;
-            endSin = a / h;
-            cosS = c;
-            sinS = sn;
+            endCos = (r - t.b) / h;
+            endSin = t.a / h;
+            cosS = t.cosS;
+            sinS = t.sinS;
             return true;
         }
 
@@ -118,19 +122,12 @@ namespace needleplan::detail
             turningPointAt() fails. */
         bool turningAngleAt(const Arc &arc, double s, const Eigen::Vector3d &target, double &angle, double &residual)
         {
-            const double c = std::cos(s);
-            const double sn = std::sin(s);
-            const double r = arc.radius;
-            const Eigen::Vector3d point = arc.center + arc.radius * (arc.e1 * c + arc.e2 * sn);
-            const Eigen::Vector3d heading = -arc.e1 * sn + arc.e2 * c;
-            const Eigen::Vector3d d = target - point;
-            const double a = d.dot(heading);
-            const Eigen::Vector3d across = d - a * heading;
-            const double b = across.norm();
-            if (!(b > 1e-14 * std::max(d.norm(), r)))
+            TurnOffset t;
+            if (!turnOffsetAt(arc, s, target, t))
                 return false;
-            angle = wrapTwoPi(std::atan2(a, r - b));
-            residual = std::abs(std::hypot(a, r - b) - r);
+            const double r = arc.radius;
+            angle = wrapToTwoPi(std::atan2(t.a, r - t.b));
+            residual = std::abs(std::hypot(t.a, r - t.b) - r);
             return true;
         }
     }  // namespace
