@@ -16,7 +16,7 @@ namespace needleplan
         // ---------------------------------------------------------------- targets
 
         /** \brief Most targets of a problem (the beam search's limit). The beam's time grows
-            gently with n (about 1 s at 12 targets on a 5 x 5 grid, README "Scaling"), but its
+            gently with n (about 1 s at 12 targets on a 5 x 5 grid, docs/benchmarks.md), but its
             gap to the optimum grows too, and a chain's reached targets are kept as bits of an
             unsigned mask; 16 leaves both in a safe range. */
         constexpr std::size_t kMaxTargets = 16;
@@ -24,15 +24,15 @@ namespace needleplan
             keeps one damage map per order; 8! = 40320 maps, and 9! would be nine times more. */
         constexpr std::size_t kMaxExhaustiveTargets = 8;
         /** \brief Most targets branch and bound takes: it is exact, so its time grows about
-            sevenfold per target (220 s at 10 targets on a 5 x 5 grid, README "Scaling"). */
+            sevenfold per target (220 s at 10 targets on a 5 x 5 grid, docs/benchmarks.md, "The order search in n"). */
         constexpr std::size_t kMaxBranchAndBoundTargets = 10;
         /** \brief The automatic order search is exhaustive up to this many targets (without
             intermediate turns): there it is 2 to 4 times faster than branch and bound and gives
             one damage map per order; from 6 targets (720 orders) branch and bound takes over. */
         constexpr std::size_t kAutoExhaustiveTargets = 5;
         /** \brief The automatic order search is branch and bound up to this many targets, and the
-            beam search beyond: exact in about 3 s at 8 targets, 20 s at 9 (README "Scaling"),
-            while the beam matched the optimum in every problem up to 7. */
+            beam search beyond: exact in about 3 s at 8 targets, 20 s at 9 (docs/benchmarks.md,
+            "The order search in n"), while the beam matched the optimum in every problem up to 7. */
         constexpr std::size_t kAutoBranchAndBoundTargets = 8;
 
         // ---------------------------------------------------------------- search sizes
@@ -134,7 +134,7 @@ namespace needleplan
             the paper's pattern, which is solved beside it). */
         constexpr bool kTreeOfArcs = true;
         /** \brief Partial chains the beam keeps per depth: at this width the beam matched the
-            exact optimum in every scaling problem up to 7 targets (README "Scaling"). */
+            exact optimum in every scaling problem up to 7 targets (docs/benchmarks.md, "The order search in n"). */
         constexpr unsigned kBeamWidth = 1024;
         /** \brief No intermediate turns: the paper's single arcs. */
         constexpr unsigned kIntermediateTurns = 0;
