@@ -261,6 +261,149 @@ namespace needleplan
             return result;
         }
 
+        /** The distance from \e p to the whole circle of \e arc. */
+        double distanceToCircle(const Arc &arc, const Eigen::Vector3d &p)
+        {
+            const Eigen::Vector3d rel = p - arc.center;
+            const double z = rel.dot(arc.normal());
+            const double rho = (rel - z * arc.normal()).norm();
+            return std::hypot(rho - arc.radius, z);
+        }
+
+        /** The indices of the waypoints of \e search that aim \e chain's intermediate turns: each
+            arc that ends at a turn lies on a circle through the waypoint it was aimed at (it is
+            cut from the arc to the waypoint, extended along its circle), to the turning points'
+            round-off. */
+        std::vector<std::size_t> aimingWaypoints(const MultiTargetSearch &search, const InsertionChain &chain)
+        {
+            const std::vector<Eigen::Vector3d> &waypoints = search.settings().waypoints;
+            std::vector<std::size_t> used;
+            for (std::size_t w = 0; w < waypoints.size(); ++w)
+                for (const ChainArc &arc : chain.arcs)
+                    if (arc.target < 0 && distanceToCircle(arc.arc, waypoints[w]) <= 1e-8 * search.radius())
+                    {
+                        used.push_back(w);
+                        break;
+                    }
+            return used;
+        }
+
+        /** The least distance from waypoint \e w to another of \e waypoints on its plane: the
+            waypoint grid's step, the scale a waypoint moves by. */
+        double waypointSpacing(const std::vector<Eigen::Vector3d> &waypoints, std::size_t w)
+        {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (std::size_t v = 0; v < waypoints.size(); ++v)
+                if (v != w && waypoints[v].z() == waypoints[w].z())
+                    nearest = std::min(nearest, (waypoints[v] - waypoints[w]).norm());
+            return std::isfinite(nearest) ? nearest : 0.0;
+        }
+
+        /** refineWaypoints' objective over (x, y, rotation, then x and y of each moved waypoint),
+            each in its own step: the best chain of the order with only the moved waypoints. */
+        class WaypointSolve
+        {
+        public:
+            WaypointSolve(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &start,
+                          std::vector<std::size_t> moved, double penalty)
+              : search_(search), ports_(ports), start_(start), moved_(std::move(moved)), penalty_(penalty)
+            {
+                step_ = {gridStep(ports.xMin, ports.xMax, ports.nx), gridStep(ports.yMin, ports.yMax, ports.ny),
+                         2.0 * kPi / double(search.settings().rotationSamples)};
+                for (std::size_t w : moved_)
+                {
+                    const double spacing = waypointSpacing(search.settings().waypoints, w);
+                    step_.push_back(spacing);
+                    step_.push_back(spacing);
+                }
+                best_.chain = start;
+            }
+
+            LocalResult run(unsigned evaluations)
+            {
+                const std::size_t n = step_.size();
+                std::vector<double> lower(n), upper(n), initial(n), x(n, 0.0);
+                const std::array<double, 3> lo{ports_.xMin, ports_.yMin, start_.rotation - kPi};
+                const std::array<double, 3> hi{ports_.xMax, ports_.yMax, start_.rotation + kPi};
+                const std::array<double, 3> at{start_.port.x(), start_.port.y(), start_.rotation};
+                for (std::size_t c = 0; c < n; ++c)
+                {
+                    const bool held = !(step_[c] > 0.0);
+                    // The port stays in its rectangle; a waypoint within two grid steps of its own.
+                    lower[c] = held ? 0.0 : (c < 3 ? (lo[c] - at[c]) / step_[c] : -2.0);
+                    upper[c] = held ? 0.0 : (c < 3 ? (hi[c] - at[c]) / step_[c] : 2.0);
+                    initial[c] = held ? 0.0 : 0.25;
+                }
+                bestX_ = x;
+                while (best_.evaluations < evaluations)
+                {
+                    const double before = best_.chain->damage();
+                    nlopt::opt opt(nlopt::LN_SBPLX, unsigned(n));
+                    opt.set_lower_bounds(lower);
+                    opt.set_upper_bounds(upper);
+                    opt.set_initial_step(initial);
+                    opt.set_min_objective(&WaypointSolve::objective, this);
+                    opt.set_maxeval(int(evaluations - best_.evaluations));
+                    opt.set_xtol_abs(1e-9);
+                    opt.set_ftol_abs(1e-13);
+                    std::vector<double> trial = bestX_;
+                    double value = 0.0;
+                    try
+                    {
+                        opt.optimize(trial, value);
+                    }
+                    catch (const std::exception &)
+                    {
+                        // Subplex stops on round-off near a kink: the best point it met stands.
+                    }
+                    if (!(best_.chain->damage() < before - 1e-13 * before))
+                        break;
+                }
+                return std::move(best_);
+            }
+
+        private:
+            static double objective(const std::vector<double> &x, std::vector<double> &, void *data)
+            {
+                return static_cast<WaypointSolve *>(data)->evaluate(x);
+            }
+
+            double evaluate(const std::vector<double> &x)
+            {
+                ++best_.evaluations;
+                SearchSettings settings = search_.settings();
+                settings.threads = 1;
+                settings.progress = {};
+                std::vector<Eigen::Vector3d> waypoints;
+                for (std::size_t k = 0; k < moved_.size(); ++k)
+                    waypoints.push_back(settings.waypoints[moved_[k]] +
+                                        Eigen::Vector3d(x[3 + 2 * k] * step_[3 + 2 * k], x[4 + 2 * k] * step_[4 + 2 * k], 0.0));
+                settings.waypoints = std::move(waypoints);
+                const MultiTargetSearch trial(search_.radius(), search_.targets(), search_.validator(), settings);
+                const Eigen::Vector3d port(start_.port.x() + x[0] * step_[0], start_.port.y() + x[1] * step_[1],
+                                           ports_.z);
+                std::optional<InsertionChain> chain = trial.bestChainAt(port, start_.order, start_.rotation + x[2] * step_[2]);
+                if (!chain)
+                    return penalty_;
+                const double damage = chain->damage();
+                if (damage < best_.chain->damage())
+                {
+                    best_.chain = std::move(chain);
+                    bestX_ = x;
+                }
+                return damage;
+            }
+
+            const MultiTargetSearch &search_;
+            const PortGrid &ports_;
+            const InsertionChain &start_;
+            const std::vector<std::size_t> moved_;
+            const double penalty_;
+            std::vector<double> step_;
+            LocalResult best_;
+            std::vector<double> bestX_;
+        };
+
         /** The starts: the coordinate descent's result, then the \e perOrder best cells of each
             order's map with their best rotation. */
         std::vector<Start> startsFor(const MultiTargetSearch &search, const SearchedCells &cells, const PortGrid &ports,
@@ -348,6 +491,8 @@ namespace needleplan
                 result.chain = std::move(*local.chain);
             }
         }
+        if (settings.waypointEvaluations > 0)
+            result = refineWaypoints(search, ports, std::move(result), settings.waypointEvaluations);
         const SearchSettings &searched = search.settings();
         if (settings.certificateCells > 0 && searched.steering == Steering::ConstantCurvature &&
             !searched.entryHeading && searched.maxIntermediateTurns == 0)
@@ -362,6 +507,26 @@ namespace needleplan
             result.boundClosed = bound.closed;
         }
         return result;
+    }
+
+    Refinement refineWaypoints(const MultiTargetSearch &search, const PortGrid &ports, Refinement refined,
+                               unsigned evaluations)
+    {
+        const InsertionChain start = refined.chain;
+        std::vector<std::size_t> moved = aimingWaypoints(search, start);
+        if (moved.empty() || evaluations == 0)
+            return refined;
+        const std::size_t count = moved.size();
+        WaypointSolve solve(search, ports, start, std::move(moved), 10.0 * start.damage() + 1.0);
+        LocalResult local = solve.run(evaluations);
+        refined.evaluations += local.evaluations;
+        if (local.chain && local.chain->damage() < refined.refinedDamage)
+        {
+            refined.refinedDamage = local.chain->damage();
+            refined.chain = std::move(*local.chain);
+            refined.movedWaypoints = unsigned(count);
+        }
+        return refined;
     }
 
     double Refinement::gapPercent() const

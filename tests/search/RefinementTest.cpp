@@ -158,3 +158,56 @@ TEST(Refinement, NoWorseThanADenseLatticeAndTheCertificateBelowEveryPlan)
     // Continuous, not a lattice point: most refined plans end strictly below the lattice.
     EXPECT_GE(closer, compared / 2);
 }
+
+TEST(Refinement, MovesTheWaypointsOfIntermediateTurnsAndEveryPlanReplays)
+{
+    // Seeded problems whose best plans take intermediate turns: the waypoint stage moves the
+    // waypoints that aim them, is never worse than the plan it starts from, gains where it moves
+    // them, gives the same plan twice, and every plan replays.
+    int turned = 0, gained = 0;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    {
+        RandomProblemSpec spec;
+        spec.seed = 900 + seed;
+        spec.targets = 2;
+        spec.spheres = 3;
+        spec.sphereRadiusMin = 0.08;
+        spec.sphereRadiusMax = 0.15;
+        spec.rotationSamples = 24;
+        spec.ports = PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 5, 5};
+        Problem problem = randomProblem(spec);
+        problem.intermediateTurns = 1;
+        problem.intermediateGrid = 4;
+        problem.intermediateRotations = 8;
+        const AnalyticArcValidator validator(0.0, problem.tissue, problem.spheres, problem.radius);
+        const MultiTargetSearch search(problem.radius, problem.targets, &validator, searchSettingsFor(problem, 2));
+        const SearchResult grid = search.run(problem.ports);
+        if (!grid.best)
+            continue;
+        bool turns = false;
+        for (const ChainArc &arc : grid.best->arcs)
+            turns = turns || arc.target < 0;
+        if (!turns)
+            continue;
+        ++turned;
+        Refinement start;
+        start.chain = *grid.best;
+        start.gridDamage = start.refinedDamage = grid.best->damage();
+        const Refinement moved = refineWaypoints(search, problem.ports, start, 300);
+        EXPECT_LE(moved.refinedDamage, start.refinedDamage) << "seed " << seed;
+        EXPECT_EQ(moved.refinedDamage, moved.chain.damage());
+        if (moved.movedWaypoints > 0)
+        {
+            EXPECT_LT(moved.refinedDamage, start.refinedDamage) << "seed " << seed;
+            ++gained;
+        }
+        // Deterministic: the same plan again.
+        EXPECT_EQ(refineWaypoints(search, problem.ports, start, 300).refinedDamage, moved.refinedDamage);
+        const replay::World world = replay::worldFromProblem(nlohmann::json::parse(problemToJson(problem)));
+        const replay::Report report = testing_support::replayLibraryPlan(Plan::fromChain(moved.chain), world);
+        EXPECT_TRUE(report.ok) << "seed " << seed << "\n" << report.summary();
+        EXPECT_NEAR(report.tissueDamage, moved.refinedDamage, 1e-9) << "seed " << seed;
+    }
+    EXPECT_GE(turned, 2) << "too few plans took an intermediate turn for the test to mean anything";
+    EXPECT_GE(gained, 1) << "moving the waypoints never lowered the damage";
+}

@@ -111,6 +111,12 @@ namespace needleplan
             return radius_;
         }
 
+        /** \brief The validity checker the search consults (null: none). */
+        const ArcValidator *validator() const
+        {
+            return validator_;
+        }
+
         /** \brief The targets, indexed as in the orders. */
         const std::vector<Eigen::Vector3d> &targets() const
         {

@@ -18,6 +18,9 @@ namespace needleplan
         double refinedDamage{0.0};
         /** \brief Objective evaluations made. */
         unsigned evaluations{0};
+        /** \brief Waypoints of the plan's intermediate turns that the last stage moved off their
+            grid to lower the damage (0 without intermediate turns, or where it gained nothing). */
+        unsigned movedWaypoints{0};
         /** \brief True if the certificate was computed (constant curvature, no template, no
             intermediate turns, RefinementSettings::certificateCells > 0). */
         bool certified{false};
@@ -49,6 +52,9 @@ namespace needleplan
         unsigned latticePoints{5};
         /** \brief The compass search's last step, in grid steps (and rotation steps). */
         double finestStep{1e-7};
+        /** \brief Objective evaluations of the last stage, which also moves the waypoints that aim
+            a plan's intermediate turns off their grid (refineWaypoints); 0: no such stage. */
+        unsigned waypointEvaluations{600};
         /** \brief Cell budget of the certificate (ContinuousBoundSettings::maxCells); 0: none. */
         std::size_t certificateCells{5000};
         /** \brief Worker threads for the starts (the result does not depend on it); 0: one per
@@ -67,11 +73,25 @@ namespace needleplan
         accepts only valid chains, from the best simplex result and from the best point of a
         small lattice about the grid optimum (RefinementSettings::latticePoints), which finds the
         optima on feasibility edges where the penalty's cliff stops the simplex. The best result
-        wins, ties to the earlier start, so it is the same for every thread count. Last, where the
+        wins, ties to the earlier start, so it is the same for every thread count. A plan with
+        intermediate turns then has its waypoints refined too (refineWaypoints). Last, where the
         model allows, the certificate (ContinuousBound.h): a lower bound on the damage over the
         whole port rectangle and rotation circle, every order. */
     Refinement refineGridOptimum(const MultiTargetSearch &search, const SearchResult &grid, const PortGrid &ports,
                                  const RefinementSettings &settings = {});
+
+    /** \brief Refines \e refined.chain, a plan with intermediate turns found by \e search, in its
+        waypoints as well: the port (x, y), the first-arc rotation and, on its plane, each
+        waypoint that aims one of the plan's intermediate turns (a waypoint of the search's
+        grid through which one of the plan's arcs before a turn passes). Each trial is the best
+        chain of the plan's order at the trial's port and rotation when those moved waypoints
+        are the only ones (the turning points exact, the validator and limits as in \e search);
+        NLopt's subplex from the plan, restarted while it improves, within \e evaluations. Only
+        a valid chain with less damage replaces the plan (movedWaypoints then counts the
+        waypoints), so the result always replays and is never worse. Sequential and
+        deterministic. Without intermediate turns in the plan, it returns \e refined as it is. */
+    Refinement refineWaypoints(const MultiTargetSearch &search, const PortGrid &ports, Refinement refined,
+                               unsigned evaluations);
 
     /** \brief The damage per order at each searched port, where the starts come from. */
     struct SearchedCells
