@@ -2,6 +2,7 @@
 add_library(needleplan_core
   geometry/Angles.cpp
   geometry/Arc.cpp
+  geometry/ArcDistance.cpp
   geometry/LateralReach.cpp
   geometry/CsPath.cpp
   geometry/BoundedTurningPoints.cpp

@@ -38,7 +38,9 @@ needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp s
   search/IntermediateTurnsTest.cpp search/BranchAndBoundTest.cpp search/BoundedCurvatureTest.cpp
   search/RefinementTest.cpp search/PuncturesTest.cpp search/CurvatureBoundsTest.cpp
   search/FastEnumerationTest.cpp search/ContinuousBoundTest.cpp)
-# BranchAndBoundTest reaches into the search's internals.
+# ArcTest checks the geometry's internal per-arc distance; BranchAndBoundTest reaches into the
+# search's internals.
+target_include_directories(test_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src/geometry)
 target_include_directories(test_search PRIVATE ${PROJECT_SOURCE_DIR}/src/search)
 needleplan_test(test_plan plan/ProblemReaderTest.cpp plan/PlanTest.cpp plan/ReplayCurvatureTest.cpp
   plan/TemplatePortsTest.cpp plan/SlicerMarkupsTest.cpp plan/SlicerSceneTest.cpp)

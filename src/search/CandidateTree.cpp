@@ -166,15 +166,6 @@ namespace needleplan::detail
         }
     }
 
-    unsigned CandidateTree::reachedMask(int node) const
-    {
-        unsigned mask = 0;
-        for (int n = node; n >= 0; n = (*this)[n].parent)
-            if ((*this)[n].target >= 0)
-                mask |= 1u << unsigned((*this)[n].target);
-        return mask;
-    }
-
     std::vector<int> CandidateTree::orderOf(int node) const
     {
         std::vector<int> order;
@@ -218,6 +209,11 @@ namespace needleplan::detail
                              const ArcValidator *validator, const SearchSettings &settings)
       : radius_(radius), targets_(targets), validator_(validator), settings_(settings)
     {
+        const std::size_t n = targets_.size();
+        targetDistances_.resize(n * n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < n; ++j)
+                targetDistances_[i * n + j] = (targets_[i] - targets_[j]).norm();
     }
 
     bool ChainGrowth::isAllowedFirstArc(const Arc &arc) const
@@ -727,7 +723,7 @@ namespace needleplan::detail
             tree.reachableArcs(node, channelArcs_);
         else
             channelArcs_.push_back(tree[node].arc);
-        return remainingDamageBound(channelArcs_, channelSegments_, targets_, remaining);
+        return remainingDamageBound(channelArcs_, channelSegments_, targets_, remaining, targetDistances_.data());
     }
 
     double ChainGrowth::curvatureAwareBound(const CandidateTree &tree, int node) const
@@ -738,7 +734,8 @@ namespace needleplan::detail
         channelArcs_.clear();
         channelSegments_.clear();
         startChannel(tree, node, channelArcs_, channelSegments_);
-        return curvatureAwareDamageBound(channelArcs_, channelSegments_, targets_, remaining, radius_);
+        return curvatureAwareDamageBound(channelArcs_, channelSegments_, targets_, remaining, radius_,
+                                         targetDistances_.data());
     }
 
     bool ChainGrowth::withinSpinLimit(const CandidateTree &tree, int node) const

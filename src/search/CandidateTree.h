@@ -38,6 +38,7 @@ namespace needleplan::detail
             double cost{0.0};       // inserted length from the port to this arc's end
             double rotation{0.0};   // of the root's first arc
             unsigned spins{0};      // spin steps of the plan up to this arc, spins back included
+            unsigned reached{0};    // the targets the chain up to this arc has reached (add() sets it)
             bool pattern{true};     // every arc so far starts on the arc before it
             signed char valid{-1};  // -1 not checked yet, 0 blocked, 1 allowed
         };
@@ -54,6 +55,8 @@ namespace needleplan::detail
 
         int add(Node node)
         {
+            node.reached = (node.parent >= 0 ? nodes[std::size_t(node.parent)].reached : 0u) |
+                           (node.target >= 0 ? 1u << unsigned(node.target) : 0u);
             nodes.push_back(std::move(node));
             return int(nodes.size()) - 1;
         }
@@ -94,7 +97,10 @@ namespace needleplan::detail
             return CsPath{true, 0.0, (*this)[n].arc, (*this)[n].straight};
         }
         /** The targets the chain ending at \e node has reached, as a bit mask. */
-        unsigned reachedMask(int node) const;
+        unsigned reachedMask(int node) const
+        {
+            return (*this)[node].reached;
+        }
         /** The order of the chain ending at \e node. */
         std::vector<int> orderOf(int node) const;
         /** The chain ending at \e node as an InsertionChain, one record per node of its path. */
@@ -254,6 +260,7 @@ namespace needleplan::detail
         const SearchSettings &settings_;
         // The bounds' working space, kept between calls so that they allocate nothing: a
         // ChainGrowth belongs to one search on one thread.
+        std::vector<double> targetDistances_;  // |t_i - t_j|, row-major: the bounds' spanning trees
         mutable std::vector<Arc> channelArcs_;
         mutable std::vector<Segment> channelSegments_;
     };

@@ -2,6 +2,8 @@
 
 #include "needleplan/geometry/LateralReach.h"
 
+#include "../geometry/ArcDistance.h"
+
 #include "needleplan/Limits.h"
 
 #include <algorithm>
@@ -13,17 +15,6 @@ namespace needleplan
 {
     namespace
     {
-        double distanceToSet(const std::vector<Arc> &arcs, const std::vector<Segment> &segments,
-                             const Eigen::Vector3d &p)
-        {
-            double nearest = std::numeric_limits<double>::infinity();
-            for (const Arc &arc : arcs)
-                nearest = std::min(nearest, arc.distanceTo(p));
-            for (const Segment &segment : segments)
-                nearest = std::min(nearest, segment.distanceTo(p));
-            return nearest;
-        }
-
         double reachFromSet(const std::vector<Arc> &arcs, const std::vector<Segment> &segments,
                             const Eigen::Vector3d &p, double radius)
         {
@@ -58,6 +49,20 @@ namespace needleplan
             {
                 return count_ > limit::kMaxTargets ? heapPoints_[i] : points_[i];
             }
+            /** The distance between terminals i and j: from the caller's table, or computed. */
+            double distance(std::size_t i, std::size_t j)
+            {
+                if (distances_ != nullptr)
+                    return distances_[indices_[i] * stride_ + indices_[j]];
+                return (*point(i) - *point(j)).norm();
+            }
+            /** Terminal i is target \e index of a table of \e stride targets. */
+            void setIndex(std::size_t i, std::size_t index, const double *distances, std::size_t stride)
+            {
+                indices_[i] = index;
+                distances_ = distances;
+                stride_ = stride;
+            }
             double *toSet()
             {
                 return count_ > limit::kMaxTargets ? heapToSet_.data() : toSet_.data();
@@ -71,6 +76,9 @@ namespace needleplan
             std::size_t count_;
             std::array<const Eigen::Vector3d *, limit::kMaxTargets> points_{};
             std::array<double, limit::kMaxTargets> toSet_{}, attach_{};
+            std::array<std::size_t, limit::kMaxTargets> indices_{};  // only with a table (<= kMaxTargets)
+            const double *distances_{nullptr};
+            std::size_t stride_{0};
             std::vector<const Eigen::Vector3d *> heapPoints_;
             std::vector<double> heapToSet_, heapAttach_;
         };
@@ -93,10 +101,9 @@ namespace needleplan
                         next = i;
                 length += attach[next];
                 attach[next] = -1.0;
-                const Eigen::Vector3d &joined = *terminals.point(next);
                 for (std::size_t i = 0; i < n; ++i)
                     if (attach[i] >= 0.0)
-                        attach[i] = std::min(attach[i], (*terminals.point(i) - joined).norm());
+                        attach[i] = std::min(attach[i], terminals.distance(i, next));
             }
             return length;
         }
@@ -129,14 +136,41 @@ namespace needleplan
             return terminals;
         }
 
-        Terminals terminalsOf(const std::vector<Eigen::Vector3d> &targets, unsigned mask)
+        Terminals terminalsOf(const std::vector<Eigen::Vector3d> &targets, unsigned mask, const double *distances)
         {
             Terminals terminals(std::size_t(__builtin_popcount(mask)));
             std::size_t k = 0;
             for (std::size_t t = 0; t < targets.size(); ++t)
                 if ((mask & (1u << t)) != 0)
+                {
+                    if (distances != nullptr && terminals.size() <= limit::kMaxTargets)
+                        terminals.setIndex(k, t, distances, targets.size());
                     terminals.point(k++) = &targets[t];
+                }
             return terminals;
+        }
+
+        /** The bound over \e terminals from their distances to the arcs and segments: each arc's
+            own part (ArcDistance) computed once for all terminals. */
+        double distanceBoundOver(Terminals &terminals, const std::vector<Arc> &arcs,
+                                 const std::vector<Segment> &segments)
+        {
+            if (terminals.size() == 0)
+                return 0.0;
+            if (arcs.empty() && segments.empty())
+                return std::numeric_limits<double>::infinity();
+            double *toSet = terminals.toSet();
+            std::fill(toSet, toSet + terminals.size(), std::numeric_limits<double>::infinity());
+            for (const Arc &arc : arcs)
+            {
+                const detail::ArcDistance distance(arc);
+                for (std::size_t i = 0; i < terminals.size(); ++i)
+                    toSet[i] = std::min(toSet[i], distance(*terminals.point(i)));
+            }
+            for (const Segment &segment : segments)
+                for (std::size_t i = 0; i < terminals.size(); ++i)
+                    toSet[i] = std::min(toSet[i], segment.distanceTo(*terminals.point(i)));
+            return steinerBound(terminals);
         }
     }  // namespace
 
@@ -149,16 +183,15 @@ namespace needleplan
                                 const std::vector<Eigen::Vector3d> &remaining)
     {
         Terminals terminals = terminalsOf(remaining);
-        return boundOver(terminals, reachable.empty() && straight.empty(),
-                         [&](const Eigen::Vector3d &p) { return distanceToSet(reachable, straight, p); });
+        return distanceBoundOver(terminals, reachable, straight);
     }
 
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
-                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining)
+                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining,
+                                const double *distances)
     {
-        Terminals terminals = terminalsOf(targets, remaining);
-        return boundOver(terminals, reachable.empty() && straight.empty(),
-                         [&](const Eigen::Vector3d &p) { return distanceToSet(reachable, straight, p); });
+        Terminals terminals = terminalsOf(targets, remaining, distances);
+        return distanceBoundOver(terminals, reachable, straight);
     }
 
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
@@ -170,9 +203,10 @@ namespace needleplan
     }
 
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
-                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius)
+                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius,
+                                     const double *distances)
     {
-        Terminals terminals = terminalsOf(targets, remaining);
+        Terminals terminals = terminalsOf(targets, remaining, distances);
         return boundOver(terminals, reachable.empty() && straight.empty(),
                          [&](const Eigen::Vector3d &p) { return reachFromSet(reachable, straight, p, radius); });
     }

@@ -1,12 +1,15 @@
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/geometry/Arc.h"
 #include "needleplan/geometry/TipFrame.h"
+#include "ArcDistance.h"
 #include "support/RandomGeometry.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstring>
+#include <random>
 
 using namespace needleplan;
 using testing_support::RandomGeometry;
@@ -95,4 +98,42 @@ TEST(Arc, RangeAlongAndDistanceAreExact)
         EXPECT_LE(arc.distanceTo(p), nearest + 1e-12);
         EXPECT_GE(arc.distanceTo(p), nearest - slack);
     }
+}
+
+TEST(ArcDistance, GivesArcDistanceToBitForBitAlsoOnTheSectorsEdges)
+{
+    // The search's per-arc form of distanceTo (src/geometry/ArcDistance.h) decides most points
+    // without atan2: it must give the very same double everywhere, and above all where a point's
+    // direction lies on the arc's ends, at its centre, or half a turn away.
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const double pi = std::acos(-1.0);
+    std::size_t edges = 0;
+    for (int trial = 0; trial < 2000; ++trial)
+    {
+        const Eigen::Vector3d heading = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+        const Eigen::Vector3d bevel = heading.cross(Eigen::Vector3d(unit(rng), unit(rng), unit(rng))).normalized();
+        const double angles[] = {0.0, 1e-12, 0.5, pi - 1e-15, pi, pi + 1e-12, 4.0, 2.0 * pi - 1e-9};
+        const Arc arc = Arc::fromTip(TipFrame(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)), heading, bevel),
+                                     0.2 + 2.0 * (unit(rng) + 1.0), angles[trial % 8] + (trial % 16 < 8 ? 0.0 : 0.3));
+        const detail::ArcDistance distance(arc);
+        for (int k = 0; k < 20; ++k)
+        {
+            Eigen::Vector3d p = arc.center + 3.0 * arc.radius * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+            if (k < 8)
+            {
+                // Exactly along a direction of the sector's edges (0, the angle, and opposite).
+                const double phi = k % 4 == 0 ? 0.0 : (k % 4 == 1 ? arc.angle : (k % 4 == 2 ? arc.angle + pi : pi));
+                p = arc.center + (0.5 + k) * 0.3 * arc.radius * (arc.e1 * std::cos(phi) + arc.e2 * std::sin(phi)) +
+                    unit(rng) * arc.normal();
+                ++edges;
+            }
+            if (k == 8)
+                p = arc.center;
+            const double expected = arc.distanceTo(p);
+            const double got = distance(p);
+            ASSERT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << trial << " " << k << ": " << expected << " " << got;
+        }
+    }
+    EXPECT_GT(edges, 10000u);
 }
