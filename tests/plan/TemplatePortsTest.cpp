@@ -247,3 +247,35 @@ TEST(TemplatePorts, ATemplateWhoseEveryHoleIsBlockedHasNoPlanAndSaysWhy)
     EXPECT_NE(plan.reason.find("every candidate port lies in an obstacle"), std::string::npos) << plan.reason;
     EXPECT_NE(plan.reason.find("\"bone\""), std::string::npos) << plan.reason;
 }
+
+// A turned entry plane with free headings: search.refine moves the port within the plane's
+// rectangle in (u, v) and the rotation, and the placed plan keeps the flat problem's damage,
+// lies on the plane, is never worse than the grid's, and replays in the problem's frame.
+TEST(TemplatePorts, TheRefinementRunsInATurnedEntryPlane)
+{
+    const Eigen::Isometry3d motion =
+        Eigen::Translation3d(-3.0, 7.5, 2.0) * Eigen::AngleAxisd(-0.4, Eigen::Vector3d(2, -1, 1).normalized());
+    RandomProblemSpec spec;
+    spec.seed = 5;
+    spec.spheres = 2;
+    spec.ports.nx = spec.ports.ny = 5;
+    spec.rotationSamples = 24;
+    Problem flat = randomProblem(spec);
+    flat.tissue.reset();
+    flat.refine = true;
+    Problem placed = flat;
+    placed.portFrame = motion;
+    for (Eigen::Vector3d &t : placed.targets)
+        t = motion * t;
+    for (Sphere &s : placed.spheres)
+        s.center = motion * s.center;
+    const Solution a = solveProblem(flat, 2), b = solveProblem(placed, 2);
+    ASSERT_TRUE(b.plan.feasible) << b.plan.reason;
+    EXPECT_LE(b.plan.tissueDamage, b.gridPlan.tissueDamage);
+    EXPECT_NEAR(b.plan.tissueDamage, a.plan.tissueDamage, 1e-9 * a.plan.tissueDamage);
+    // On the plane through the origin's image, spanned by the turned u and v.
+    const Eigen::Vector3d normal = motion.linear() * Eigen::Vector3d::UnitZ();
+    EXPECT_NEAR((b.plan.port - motion * Eigen::Vector3d::Zero()).dot(normal), 0.0, 1e-9);
+    const replay::Report report = testing_support::replayLibraryPlan(b.plan, worldOf(placed));
+    EXPECT_TRUE(report.ok) << report.summary();
+}
