@@ -25,9 +25,11 @@ namespace needleplan
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                 const std::vector<Eigen::Vector3d> &remaining);
     /** \brief remainingDamageBound over the \e targets whose bit is set in \e remaining (the
-        search's form: no copies, no allocation). */
+        search's form: no copies, no allocation). \e distances, if given, holds
+        (targets[i] - targets[j]).norm() at i n + j (n targets), computed once by the caller. */
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
-                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining);
+                                const std::vector<Eigen::Vector3d> &targets, unsigned remaining,
+                                const double *distances = nullptr);
     /** \brief The same bound with the needle's curvature (at most 1/\e radius) taken into account.
 
         The new arcs hold, for every remaining target, a path from a point of the channel to it
@@ -41,9 +43,11 @@ namespace needleplan
         for targets beside the channel, which the needle cannot reach sideways. */
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                      const std::vector<Eigen::Vector3d> &remaining, double radius);
-    /** \brief curvatureAwareDamageBound over the \e targets whose bit is set in \e remaining. */
+    /** \brief curvatureAwareDamageBound over the \e targets whose bit is set in \e remaining
+        (\e distances as for remainingDamageBound). */
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
-                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius);
+                                     const std::vector<Eigen::Vector3d> &targets, unsigned remaining, double radius,
+                                     const double *distances = nullptr);
     /** \brief The same bound from each remaining target's distance to the reachable set, or any
         lower bound on it, \e toSet[i] for \e remaining[i]: the bound does not increase when a
         distance decreases, so lower bounds on the distances give a lower bound (the certificate
