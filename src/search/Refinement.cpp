@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -299,23 +300,27 @@ namespace needleplan
             return std::isfinite(nearest) ? nearest : 0.0;
         }
 
-        /** refineWaypoints' objective over (x, y, rotation, then x and y of each moved waypoint),
-            each in its own step: the best chain of the order with only the moved waypoints. */
-        class WaypointSolve
+        /** A subplex over the port (x, y), the first-arc rotation and further variables, each in
+            its own step, from \e start (x = 0): a trial is whatever chain \e trialAt gives for
+            the port, the rotation and the further variables; restarted from the best point
+            while it improves, within a number of evaluations. Only a valid chain with less
+            damage than the best so far is kept. */
+        class ExtendedSolve
         {
         public:
-            WaypointSolve(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &start,
-                          std::vector<std::size_t> moved, double penalty)
-              : search_(search), ports_(ports), start_(start), moved_(std::move(moved)), penalty_(penalty)
+            /** The further variables' steps and bounds (in steps); trialAt(port, rotation, values). */
+            using Trial = std::function<std::optional<InsertionChain>(const Eigen::Vector3d &, double,
+                                                                      const std::vector<double> &)>;
+
+            /** \e withRotation false holds the rotation (a trial that has no family of first arcs). */
+            ExtendedSolve(const MultiTargetSearch &search, const PortGrid &ports, const InsertionChain &start,
+                          bool withRotation, std::vector<double> steps, double bound, Trial trialAt)
+              : ports_(ports), start_(start), trialAt_(std::move(trialAt)), penalty_(10.0 * start.damage() + 1.0)
             {
                 step_ = {gridStep(ports.xMin, ports.xMax, ports.nx), gridStep(ports.yMin, ports.yMax, ports.ny),
-                         2.0 * kPi / double(search.settings().rotationSamples)};
-                for (std::size_t w : moved_)
-                {
-                    const double spacing = waypointSpacing(search.settings().waypoints, w);
-                    step_.push_back(spacing);
-                    step_.push_back(spacing);
-                }
+                         withRotation ? 2.0 * kPi / double(search.settings().rotationSamples) : 0.0};
+                step_.insert(step_.end(), steps.begin(), steps.end());
+                bound_ = bound;
                 best_.chain = start;
             }
 
@@ -329,10 +334,10 @@ namespace needleplan
                 for (std::size_t c = 0; c < n; ++c)
                 {
                     const bool held = !(step_[c] > 0.0);
-                    // The port stays in its rectangle; a waypoint within two grid steps of its own.
-                    lower[c] = held ? 0.0 : (c < 3 ? (lo[c] - at[c]) / step_[c] : -2.0);
-                    upper[c] = held ? 0.0 : (c < 3 ? (hi[c] - at[c]) / step_[c] : 2.0);
-                    initial[c] = held ? 0.0 : 0.25;
+                    // The port stays in its rectangle; a further variable within its bound.
+                    lower[c] = held ? 0.0 : (c < 3 ? (lo[c] - at[c]) / step_[c] : -bound_);
+                    upper[c] = held ? 0.0 : (c < 3 ? (hi[c] - at[c]) / step_[c] : bound_);
+                    initial[c] = 0.25;  // NLopt refuses a zero step; equal bounds hold the variable
                 }
                 bestX_ = x;
                 while (best_.evaluations < evaluations)
@@ -342,7 +347,7 @@ namespace needleplan
                     opt.set_lower_bounds(lower);
                     opt.set_upper_bounds(upper);
                     opt.set_initial_step(initial);
-                    opt.set_min_objective(&WaypointSolve::objective, this);
+                    opt.set_min_objective(&ExtendedSolve::objective, this);
                     opt.set_maxeval(int(evaluations - best_.evaluations));
                     opt.set_xtol_abs(1e-9);
                     opt.set_ftol_abs(1e-13);
@@ -365,24 +370,18 @@ namespace needleplan
         private:
             static double objective(const std::vector<double> &x, std::vector<double> &, void *data)
             {
-                return static_cast<WaypointSolve *>(data)->evaluate(x);
+                return static_cast<ExtendedSolve *>(data)->evaluate(x);
             }
 
             double evaluate(const std::vector<double> &x)
             {
                 ++best_.evaluations;
-                SearchSettings settings = search_.settings();
-                settings.threads = 1;
-                settings.progress = {};
-                std::vector<Eigen::Vector3d> waypoints;
-                for (std::size_t k = 0; k < moved_.size(); ++k)
-                    waypoints.push_back(settings.waypoints[moved_[k]] +
-                                        Eigen::Vector3d(x[3 + 2 * k] * step_[3 + 2 * k], x[4 + 2 * k] * step_[4 + 2 * k], 0.0));
-                settings.waypoints = std::move(waypoints);
-                const MultiTargetSearch trial(search_.radius(), search_.targets(), search_.validator(), settings);
+                std::vector<double> values(x.size() - 3);
+                for (std::size_t c = 3; c < x.size(); ++c)
+                    values[c - 3] = x[c] * step_[c];
                 const Eigen::Vector3d port(start_.port.x() + x[0] * step_[0], start_.port.y() + x[1] * step_[1],
                                            ports_.z);
-                std::optional<InsertionChain> chain = trial.bestChainAt(port, start_.order, start_.rotation + x[2] * step_[2]);
+                std::optional<InsertionChain> chain = trialAt_(port, start_.rotation + x[2] * step_[2], values);
                 if (!chain)
                     return penalty_;
                 const double damage = chain->damage();
@@ -394,15 +393,24 @@ namespace needleplan
                 return damage;
             }
 
-            const MultiTargetSearch &search_;
             const PortGrid &ports_;
             const InsertionChain &start_;
-            const std::vector<std::size_t> moved_;
+            const Trial trialAt_;
             const double penalty_;
+            double bound_{0.0};
             std::vector<double> step_;
             LocalResult best_;
             std::vector<double> bestX_;
         };
+
+        /** The settings a trial search of the later stages runs with: \e search's, on one thread. */
+        SearchSettings trialSettings(const MultiTargetSearch &search)
+        {
+            SearchSettings settings = search.settings();
+            settings.threads = 1;
+            settings.progress = {};
+            return settings;
+        }
 
         /** The starts: the coordinate descent's result, then the \e perOrder best cells of each
             order's map with their best rotation. */
@@ -491,8 +499,8 @@ namespace needleplan
                 result.chain = std::move(*local.chain);
             }
         }
-        if (settings.waypointEvaluations > 0)
-            result = refineWaypoints(search, ports, std::move(result), settings.waypointEvaluations);
+        result = refineWaypoints(search, ports, std::move(result), settings.stageEvaluations);
+        result = refineEntryHeading(search, ports, std::move(result), settings.stageEvaluations);
         const SearchSettings &searched = search.settings();
         if (settings.certificateCells > 0 && searched.steering == Steering::ConstantCurvature &&
             !searched.entryHeading && searched.maxIntermediateTurns == 0)
@@ -513,18 +521,65 @@ namespace needleplan
                                unsigned evaluations)
     {
         const InsertionChain start = refined.chain;
-        std::vector<std::size_t> moved = aimingWaypoints(search, start);
+        const std::vector<std::size_t> moved = aimingWaypoints(search, start);
         if (moved.empty() || evaluations == 0)
             return refined;
-        const std::size_t count = moved.size();
-        WaypointSolve solve(search, ports, start, std::move(moved), 10.0 * start.damage() + 1.0);
+        const std::vector<Eigen::Vector3d> &grid = search.settings().waypoints;
+        std::vector<double> steps;
+        for (std::size_t w : moved)
+            steps.insert(steps.end(), 2, waypointSpacing(grid, w));
+        // Each moved waypoint within two of its grid's steps; the trial has only them.
+        ExtendedSolve solve(search, ports, start, true, steps, 2.0,
+                            [&](const Eigen::Vector3d &port, double rotation, const std::vector<double> &values) {
+                                SearchSettings settings = trialSettings(search);
+                                settings.waypoints.clear();
+                                for (std::size_t k = 0; k < moved.size(); ++k)
+                                    settings.waypoints.push_back(grid[moved[k]] +
+                                                                 Eigen::Vector3d(values[2 * k], values[2 * k + 1], 0.0));
+                                const MultiTargetSearch trial(search.radius(), search.targets(), search.validator(),
+                                                              settings);
+                                return trial.bestChainAt(port, start.order, rotation);
+                            });
         LocalResult local = solve.run(evaluations);
         refined.evaluations += local.evaluations;
         if (local.chain && local.chain->damage() < refined.refinedDamage)
         {
             refined.refinedDamage = local.chain->damage();
             refined.chain = std::move(*local.chain);
-            refined.movedWaypoints = unsigned(count);
+            refined.movedWaypoints = unsigned(moved.size());
+        }
+        return refined;
+    }
+
+    Refinement refineEntryHeading(const MultiTargetSearch &search, const PortGrid &ports, Refinement refined,
+                                  unsigned evaluations)
+    {
+        const SearchSettings &searched = search.settings();
+        if (searched.steering != Steering::BoundedCurvature || searched.entryHeading || evaluations == 0 ||
+            refined.chain.arcs.empty())
+            return refined;
+        const InsertionChain start = refined.chain;
+        // The heading turns about two axes across it, by up to two rotation steps each.
+        const Eigen::Vector3d heading = start.arcs.front().arc.e2;
+        const Eigen::Vector3d across1 = heading.unitOrthogonal();
+        const Eigen::Vector3d across2 = heading.cross(across1);
+        const double step = 2.0 * kPi / double(searched.rotationSamples);
+        ExtendedSolve solve(search, ports, start, false, {step, step}, 2.0,
+                            [&](const Eigen::Vector3d &port, double, const std::vector<double> &values) {
+                                SearchSettings settings = trialSettings(search);
+                                settings.entryHeading =
+                                    (heading + std::tan(values[0]) * across1 + std::tan(values[1]) * across2).normalized();
+                                const MultiTargetSearch trial(search.radius(), search.targets(), search.validator(),
+                                                              settings);
+                                return trial.bestChainAt(port, start.order, 0.0);
+                            });
+        LocalResult local = solve.run(evaluations);
+        refined.evaluations += local.evaluations;
+        if (local.chain && local.chain->damage() < refined.refinedDamage)
+        {
+            refined.refinedDamage = local.chain->damage();
+            refined.chain = std::move(*local.chain);
+            refined.headingRefined = true;
         }
         return refined;
     }

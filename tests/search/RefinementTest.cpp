@@ -211,3 +211,56 @@ TEST(Refinement, MovesTheWaypointsOfIntermediateTurnsAndEveryPlanReplays)
     EXPECT_GE(turned, 2) << "too few plans took an intermediate turn for the test to mean anything";
     EXPECT_GE(gained, 1) << "moving the waypoints never lowered the damage";
 }
+
+TEST(Refinement, TurnsTheFirstHeadingOfABoundedCurvaturePlanAndEveryPlanReplays)
+{
+    // With bounded curvature any heading in the entry cone starts a first insertion, not only
+    // the grid's few: the heading stage is never worse than the plan it starts from, gains on
+    // some seeded problems, gives the same plan twice, and every plan replays.
+    int gained = 0, refined = 0;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    {
+        RandomProblemSpec spec;
+        spec.seed = 1200 + seed;
+        spec.targets = 2 + seed % 2;
+        spec.spheres = seed % 3;
+        spec.rotationSamples = 24;
+        spec.ports = PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 5, 5};
+        Problem problem = randomProblem(spec);
+        problem.steering = Steering::BoundedCurvature;
+        const AnalyticArcValidator validator(0.0, problem.tissue, problem.spheres, problem.radius);
+        const MultiTargetSearch search(problem.radius, problem.targets, &validator, searchSettingsFor(problem, 2));
+        const SearchResult grid = search.run(problem.ports);
+        if (!grid.best)
+            continue;
+        ++refined;
+        Refinement start;
+        start.chain = *grid.best;
+        start.gridDamage = start.refinedDamage = grid.best->damage();
+        const Refinement turned = refineEntryHeading(search, problem.ports, start, 300);
+        EXPECT_LE(turned.refinedDamage, start.refinedDamage) << "seed " << seed;
+        EXPECT_EQ(turned.refinedDamage, turned.chain.damage());
+        EXPECT_EQ(turned.headingRefined, turned.refinedDamage < start.refinedDamage) << "seed " << seed;
+        gained += turned.headingRefined ? 1 : 0;
+        EXPECT_EQ(refineEntryHeading(search, problem.ports, start, 300).refinedDamage, turned.refinedDamage);
+        const replay::World world = replay::worldFromProblem(nlohmann::json::parse(problemToJson(problem)));
+        const replay::Report report = testing_support::replayLibraryPlan(Plan::fromChain(turned.chain), world);
+        EXPECT_TRUE(report.ok) << "seed " << seed << "\n" << report.summary();
+        EXPECT_NEAR(report.tissueDamage, turned.refinedDamage, 1e-9) << "seed " << seed;
+    }
+    EXPECT_GE(refined, 4);
+    EXPECT_GE(gained, 1) << "turning the first heading never lowered the damage";
+    // The paper's model has no heading to turn: the plan comes back as it was.
+    RandomProblemSpec spec;
+    spec.seed = 1201;
+    spec.ports = PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 3, 3};
+    spec.rotationSamples = 12;
+    const Problem problem = randomProblem(spec);
+    const MultiTargetSearch search(problem.radius, problem.targets, nullptr, searchSettingsFor(problem, 1));
+    const SearchResult grid = search.run(problem.ports);
+    ASSERT_TRUE(grid.best);
+    Refinement start;
+    start.chain = *grid.best;
+    start.refinedDamage = grid.best->damage();
+    EXPECT_FALSE(refineEntryHeading(search, problem.ports, start, 300).headingRefined);
+}

@@ -21,6 +21,9 @@ namespace needleplan
         /** \brief Waypoints of the plan's intermediate turns that the last stage moved off their
             grid to lower the damage (0 without intermediate turns, or where it gained nothing). */
         unsigned movedWaypoints{0};
+        /** \brief True if the bounded-curvature stage turned the first insertion's heading to lower
+            the damage (refineEntryHeading). */
+        bool headingRefined{false};
         /** \brief True if the certificate was computed (constant curvature, no template, no
             intermediate turns, RefinementSettings::certificateCells > 0). */
         bool certified{false};
@@ -52,9 +55,10 @@ namespace needleplan
         unsigned latticePoints{5};
         /** \brief The compass search's last step, in grid steps (and rotation steps). */
         double finestStep{1e-7};
-        /** \brief Objective evaluations of the last stage, which also moves the waypoints that aim
-            a plan's intermediate turns off their grid (refineWaypoints); 0: no such stage. */
-        unsigned waypointEvaluations{600};
+        /** \brief Objective evaluations of each later stage: the waypoints that aim a plan's
+            intermediate turns (refineWaypoints) and, with bounded curvature, the first
+            insertion's heading (refineEntryHeading); 0: neither. */
+        unsigned stageEvaluations{600};
         /** \brief Cell budget of the certificate (ContinuousBoundSettings::maxCells); 0: none. */
         std::size_t certificateCells{5000};
         /** \brief Worker threads for the starts (the result does not depend on it); 0: one per
@@ -74,7 +78,8 @@ namespace needleplan
         small lattice about the grid optimum (RefinementSettings::latticePoints), which finds the
         optima on feasibility edges where the penalty's cliff stops the simplex. The best result
         wins, ties to the earlier start, so it is the same for every thread count. A plan with
-        intermediate turns then has its waypoints refined too (refineWaypoints). Last, where the
+        intermediate turns then has its waypoints refined too (refineWaypoints), and a
+        bounded-curvature plan its first heading (refineEntryHeading). Last, where the
         model allows, the certificate (ContinuousBound.h): a lower bound on the damage over the
         whole port rectangle and rotation circle, every order. */
     Refinement refineGridOptimum(const MultiTargetSearch &search, const SearchResult &grid, const PortGrid &ports,
@@ -92,6 +97,17 @@ namespace needleplan
         deterministic. Without intermediate turns in the plan, it returns \e refined as it is. */
     Refinement refineWaypoints(const MultiTargetSearch &search, const PortGrid &ports, Refinement refined,
                                unsigned evaluations);
+
+    /** \brief Refines a bounded-curvature plan in its first insertion's heading too: the port (x,
+        y) and the heading at the port, turned about two axes across it (within two rotation steps
+        each). A trial is the best chain of the plan's order whose first insertion is the
+        shortest (CS) path from the trial's heading (SearchSettings::entryHeading, the limits on
+        the entry angle as in \e search). Subplex from the plan, restarted while it improves,
+        within \e evaluations; only a valid chain with less damage replaces it (headingRefined).
+        Returns \e refined as it is for the paper's model, or where the search has a template's
+        fixed heading. */
+    Refinement refineEntryHeading(const MultiTargetSearch &search, const PortGrid &ports, Refinement refined,
+                                  unsigned evaluations);
 
     /** \brief The damage per order at each searched port, where the starts come from. */
     struct SearchedCells
