@@ -11,7 +11,11 @@
 // battery is 20000: NEEDLEPLAN_PROPERTY_CASES=20000 build/tests/test_property).
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
+#include "needleplan/plan/SolverFrame.h"
+#include "needleplan/search/Refinement.h"
+#include "needleplan/search/SearchSettingsFor.h"
 #include "needleplan/solver/ProblemSolver.h"
+#include "needleplan/validity/ProblemArcValidator.h"
 #include "support/Replay.h"
 
 #include <gtest/gtest.h>
@@ -161,8 +165,18 @@ TEST(RandomProblems, EveryPlanReplaysAndEveryRefusalHoldsUpOnAFinerGrid)
                 EXPECT_FALSE(solution.patternPlan.reason.empty());
             ASSERT_TRUE(denser.plan.feasible);
             EXPECT_LE(denser.gridPlan.tissueDamage, solution.gridPlan.tissueDamage);
-            // Refinement never worsens the grid's result (and the replay above checked it).
+            // Refinement never worsens the grid's result (and the replay above checked it), nor
+            // the cyclic coordinate descent it once was (refineChain, run here from the grid's best).
             EXPECT_LE(solution.plan.tissueDamage, solution.gridPlan.tissueDamage);
+            if (problem.refine && solution.search.best && isIdentityFrame(problem.portFrame) &&
+                problem.maxPunctures == 1)
+            {
+                const auto validator = makeArcValidator(problem);
+                const MultiTargetSearch search(problem.radius, problem.targets, validator.get(),
+                                               searchSettingsFor(problem, 1));
+                const Refinement descent = refineChain(search, *solution.search.best, problem.ports);
+                EXPECT_LE(solution.plan.tissueDamage, descent.refinedDamage * (1.0 + 1e-12));
+            }
         }
         else
         {
