@@ -514,14 +514,8 @@ namespace needleplan::detail
         // addChildren() without intermediate turns, step for step.
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
         const SearchLimits &limits = settings_.limits;
-        int on = node;
-        unsigned spinsBack = 0;
-        double upTo = tree[node].arc.angle;
-        double upToCos = tree.endsOf(node).endCos, upToSin = tree.endsOf(node).endSin;
-        while (on >= 0)
-        {
-            Arc reachable = tree[on].arc;
-            reachable.angle = upTo;
+        forEachStartArc(tree, node, [&](int on, const Arc &reachable, double upToCos, double upToSin,
+                                        unsigned spinsBack) {
             std::array<double, 2> params{};
             const std::size_t count =
                 first != nullptr && on == node
@@ -543,14 +537,7 @@ namespace needleplan::detail
                 child.pattern = tree[node].pattern && on == node;
                 added.push_back(tree.add(child, {endCos, endSin, cosS, sinS}));
             }
-            if (!settings_.treeOfArcs)
-                break;
-            upTo = tree[on].turnParam;
-            upToCos = tree.endsOf(on).turnCos;
-            upToSin = tree.endsOf(on).turnSin;
-            on = tree[on].branchFrom;
-            ++spinsBack;
-        }
+        });
     }
 
     void ChainGrowth::lastArcs(const CandidateTree &tree, int node, int target, std::vector<LastArc> &out) const
@@ -558,14 +545,8 @@ namespace needleplan::detail
         // addChildrenFast() with only the cost computed.
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
         const SearchLimits &limits = settings_.limits;
-        int on = node;
-        unsigned spinsBack = 0;
-        double upTo = tree[node].arc.angle;
-        double upToCos = tree.endsOf(node).endCos, upToSin = tree.endsOf(node).endSin;
-        while (on >= 0)
-        {
-            Arc reachable = tree[on].arc;
-            reachable.angle = upTo;
+        forEachStartArc(tree, node, [&](int on, const Arc &reachable, double upToCos, double upToSin,
+                                        unsigned spinsBack) {
             std::array<double, 2> params{};
             const std::size_t count = screenedTurningPointCandidates(reachable, point, settings_.reachabilityFilter,
                                                                      upToCos, upToSin, params);
@@ -595,14 +576,7 @@ namespace needleplan::detail
                 arc.pattern = tree[node].pattern && on == node;
                 out.push_back(arc);
             }
-            if (!settings_.treeOfArcs)
-                break;
-            upTo = tree[on].turnParam;
-            upToCos = tree.endsOf(on).turnCos;
-            upToSin = tree.endsOf(on).turnSin;
-            on = tree[on].branchFrom;
-            ++spinsBack;
-        }
+        });
     }
 
     void ChainGrowth::completeSpins(CandidateTree &tree, int node) const

@@ -215,6 +215,32 @@ namespace needleplan::detail
             double rotation{0.0};   // a leg from the port: its rotation
             double end{0.0};        // where the next leg starts on it
         };
+        /** Calls visit(on, reachable, cos, sin, spinsBack) for each arc a next arc of the chain
+            ending at \e node may start on, cut where the needle can retract to along it: the
+            last arc whole, then (with a tree of arcs) each arc it grew from up to its branch
+            point; cos and sin are the fast enumeration's cosine and sine of that cut (NaN where
+            unknown), spinsBack the spins back to reach it. */
+        template <typename Visit>
+        void forEachStartArc(const CandidateTree &tree, int node, Visit visit) const
+        {
+            int on = node;
+            unsigned spinsBack = 0;
+            double upTo = tree[node].arc.angle;
+            double upToCos = tree.endsOf(node).endCos, upToSin = tree.endsOf(node).endSin;
+            while (on >= 0)
+            {
+                Arc reachable = tree[on].arc;
+                reachable.angle = upTo;
+                visit(on, reachable, upToCos, upToSin, spinsBack);
+                if (!settings_.treeOfArcs)
+                    break;
+                upTo = tree[on].turnParam;
+                upToCos = tree.endsOf(on).turnCos;
+                upToSin = tree.endsOf(on).turnSin;
+                on = tree[on].branchFrom;
+                ++spinsBack;
+            }
+        }
         static Arc extendedLeg(Arc arc);
         /** Every target's bit. */
         unsigned allTargets() const
