@@ -52,6 +52,27 @@ namespace needleplan
             at the tissue's walls, narrow enough to take milliseconds. */
         constexpr unsigned kStoppedBeamWidth = 16;
 
+        /** The tie rule of branch and bound: where other chains share the least damage, the
+            beam's chain (\e beam) is the answer if it is one of them, else the first branch and
+            bound met (its answer \e found). The same holds for the best chain of the paper's
+            pattern; without a search of its own that is the best chain. */
+        void preferAmongTies(BestChains &found, const std::optional<InsertionChain> &beam,
+                             const detail::BranchAndBound &search)
+        {
+            if (!beam)
+                return;
+            if (search.tiedBest() && found.best && beam->damage() == found.best->damage())
+                found.best = beam;
+            if (!search.wantsPattern())
+            {
+                if (found.pattern)
+                    found.pattern = found.best;
+            }
+            else if (search.tiedPattern() && found.pattern && beam->isPattern() &&
+                     beam->damage() == found.pattern->damage())
+                found.pattern = beam;
+        }
+
         /** The node budget of each order's search in the local improvement. */
         constexpr std::size_t kImprovementBudget = 20000;
     }  // namespace
@@ -322,10 +343,12 @@ namespace needleplan
             {
                 const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
                 detail::BranchAndBound search(growth, port, rotations_, stop);
-                search.setIncumbent(detail::beamSearch(growth, port, rotations_, settings_.beamWidth, stop));
                 found = search.solve();
                 if (search.stopped())
                     stopPoll.now();
+                else if (search.tiedBest() || search.tiedPattern())
+                    preferAmongTies(found, detail::beamSearch(growth, port, rotations_, settings_.beamWidth, stop),
+                                    search);
                 break;
             }
             case OrderSearch::Beam:

@@ -149,6 +149,7 @@ namespace needleplan::detail
     void BranchAndBound::startFromIncumbent()
     {
         best_ = bestPattern_ = std::numeric_limits<double>::infinity();
+        tiedBest_ = tiedPattern_ = false;
         found_ = BestChains();
         if (!incumbent_)
             return;
@@ -188,11 +189,20 @@ namespace needleplan::detail
         expanded_ = 0;
         startFromIncumbent();
         const std::vector<int> roots = addAllRoots(growth_, tree_, port_, rotations_, order_, rootSecond_);
+        const bool single = growth_.targets().size() == 1;
         for (const auto &[key, root] : rankedByKey(growth_, tree_, roots))
         {
-            // Roots are pattern chains and in increasing key: the first that cannot win ends it.
-            if (prunable(root, key) || exhausted())
+            if (exhausted())
                 break;
+            // Roots are pattern chains and in increasing key: the first that cannot win ends it,
+            // but for the ties among complete chains (one target) as cheap as the best.
+            if (prunable(root, key))
+            {
+                if (!single || key > (wantsPattern() ? bestPattern_ : best_))
+                    break;
+                noteTie(root);
+                continue;
+            }
             descend(root, 0);
         }
         if (growth_.settings().alsoPattern && !wantsPattern())
@@ -223,6 +233,8 @@ namespace needleplan::detail
                 break;
             if (!prunable(child, key))
                 descend(child, depth + 1);
+            else if (depth + 2 == n)
+                noteTie(child);  // a complete chain's key is its damage
         }
         tree_.nodes.resize(mark);
     }
@@ -232,19 +244,37 @@ namespace needleplan::detail
         const double cost = tree_[node].cost;
         const bool better = cost < best_;
         const bool betterPattern = wantsPattern() && tree_[node].pattern && cost < bestPattern_;
-        if (!(better || betterPattern) || !growth_.isChainValid(tree_, node))
+        if (!(better || betterPattern))
+            return noteTie(node);
+        if (!growth_.isChainValid(tree_, node))
             return;
+        if (!better)
+            noteTie(node);
         growth_.completeSpins(tree_, node);
         const InsertionChain chain = tree_.chainOf(node, port_);
         if (better)
         {
             best_ = cost;
             found_.best = chain;
+            tiedBest_ = false;
         }
         if (betterPattern)
         {
             bestPattern_ = cost;
             found_.pattern = chain;
+            tiedPattern_ = false;
+        }
+    }
+
+    void BranchAndBound::noteTie(int node)
+    {
+        const double cost = tree_[node].cost;
+        const bool best = cost == best_ && !tiedBest_;
+        const bool pattern = wantsPattern() && tree_[node].pattern && cost == bestPattern_ && !tiedPattern_;
+        if ((best || pattern) && growth_.isChainValid(tree_, node))
+        {
+            tiedBest_ = tiedBest_ || best;
+            tiedPattern_ = tiedPattern_ || pattern;
         }
     }
 

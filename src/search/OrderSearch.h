@@ -47,11 +47,25 @@ namespace needleplan::detail
         {
             return stop_.stopped();
         }
+        /** True if the last solve() met a valid complete chain, other than its best, of the
+            same damage (a tie); only meaningful if it was neither stopped nor out of budget. */
+        bool tiedBest() const
+        {
+            return tiedBest_;
+        }
+        /** The same for its best chain of the paper's pattern, where it searches for one. */
+        bool tiedPattern() const
+        {
+            return tiedPattern_;
+        }
+        /** True if solve() searches for the best chain of the paper's pattern beside the best. */
+        bool wantsPattern() const;
 
     private:
         void startFromIncumbent();
-        bool wantsPattern() const;
         bool prunable(int node, double key) const;
+        /** Records a tie if the complete chain ending at \e node is valid and as cheap as the best. */
+        void noteTie(int node);
         bool blocked(int node) const;
         void descend(int node, std::size_t depth);
         void offerLeaf(int node);
@@ -66,6 +80,8 @@ namespace needleplan::detail
         CandidateTree tree_;
         double best_{std::numeric_limits<double>::infinity()};
         double bestPattern_{std::numeric_limits<double>::infinity()};
+        bool tiedBest_{false};
+        bool tiedPattern_{false};
         BestChains found_;
         std::size_t nodeBudget_{std::numeric_limits<std::size_t>::max()};
         std::size_t expanded_{0};

@@ -1,15 +1,49 @@
 // The search-internal BranchAndBound: each solve() is a new search (an earlier call's answer
-// must not be returned for another order).
+// must not be returned for another order), and among chains of equal damage the answer is the
+// beam's, exactly as a search started from the beam's chain gives it.
 #include "OrderSearch.h"
 
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/plan/RandomProblem.h"
+#include "needleplan/search/AnalyticArcValidator.h"
+#include "needleplan/search/MultiTargetSearch.h"
+#include "needleplan/search/SearchSettingsFor.h"
+#include "support/ChainBits.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 using namespace needleplan;
+using testing_support::chainDifference;
+
+namespace
+{
+    std::vector<double> rotationsOf(unsigned count)
+    {
+        std::vector<double> rotations;
+        for (unsigned k = 0; k < count; ++k)
+            rotations.push_back(rotationSample(k, count));
+        return rotations;
+    }
+
+    /** Targets in mirror pairs about the plane x = 0 and ports on it: mirrored chains cost the
+        same to the last bit where the closed forms are symmetric, so the least damage ties. */
+    Problem mirroredProblem(std::size_t pairs, std::uint64_t seed)
+    {
+        RandomProblemSpec spec;
+        spec.targets = pairs;
+        spec.seed = seed;
+        spec.tissue = AlignedBox{{-1.0, 0.0, 0.0}, {1.0, 1.0, 2.0}};
+        spec.targetRegion = AlignedBox{{0.05, 0.1, 1.2}, {0.5, 0.9, 1.8}};
+        spec.ports = PortGrid{0.0, 0.0, 0.0, 1.0, 0.0, 1, 5};
+        spec.rotationSamples = 24;
+        Problem problem = randomProblem(spec);
+        for (std::size_t t = 0; t < pairs; ++t)
+            problem.targets.push_back({-problem.targets[t].x(), problem.targets[t].y(), problem.targets[t].z()});
+        return problem;
+    }
+}  // namespace
 
 TEST(BranchAndBound, EachSolveIsANewSearch)
 {
@@ -47,4 +81,46 @@ TEST(BranchAndBound, EachSolveIsANewSearch)
     ASSERT_TRUE(second.best.has_value());
     EXPECT_EQ(second.best->order, dear);
     EXPECT_EQ(second.best->damage(), dearDamage);
+}
+
+TEST(BranchAndBound, AmongChainsOfEqualDamageTheBeamsIsTheAnswer)
+{
+    // The search does not start from the beam's chain (it would not pay), so where chains tie
+    // for the least damage it asks the beam: the answer must be, bit for bit, what a search
+    // started from the beam's chain gives, which keeps the beam's chain among equals.
+    std::size_t tied = 0, beamsDiffer = 0;
+    // Seeds 8, 10 and 16 have ports where the first chain of least damage branch and bound
+    // meets is not the beam's.
+    for (const std::uint64_t seed : {1, 2, 8, 10, 16})
+        for (const bool tree : {true, false})
+        {
+            Problem problem = mirroredProblem(1 + seed % 3, seed);
+            problem.treeOfArcs = tree;
+            problem.orderSearch = OrderSearch::BranchAndBound;
+            const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+            SearchSettings settings = settingsFor(problem, 1);
+            settings.alsoPattern = true;
+            const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
+            const detail::ChainGrowth growth(problem.radius, problem.targets, &validator, settings);
+            const std::vector<double> rotations = rotationsOf(settings.rotationSamples);
+            for (std::size_t p = 0; p < problem.ports.size(); ++p)
+            {
+                const Eigen::Vector3d port = problem.ports.port(p);
+                const BestChains got = search.bestChainsOverOrders(port);
+                const std::optional<InsertionChain> beam =
+                    detail::beamSearch(growth, port, rotations, settings.beamWidth);
+                detail::BranchAndBound seeded(growth, port, rotations);
+                seeded.setIncumbent(beam);
+                const BestChains expected = seeded.solve();
+                EXPECT_EQ(chainDifference(got.best, expected.best), "") << "seed " << seed << ", port " << p;
+                EXPECT_EQ(chainDifference(got.pattern, expected.pattern), "") << "seed " << seed << ", port " << p;
+                detail::BranchAndBound fresh(growth, port, rotations);
+                const BestChains first = fresh.solve();
+                tied += fresh.tiedBest() || fresh.tiedPattern() ? 1 : 0;
+                beamsDiffer += chainDifference(first.best, expected.best).empty() &&
+                               chainDifference(first.pattern, expected.pattern).empty() ? 0 : 1;
+            }
+        }
+    EXPECT_GT(tied, 0u);
+    EXPECT_GT(beamsDiffer, 0u);
 }

@@ -7,6 +7,7 @@
 #include "needleplan/search/AnalyticArcValidator.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/SearchSettingsFor.h"
+#include "support/ChainBits.h"
 #include "support/PlanChecks.h"
 #include "support/SeededProblems.h"
 
@@ -17,47 +18,12 @@
 #include <string>
 
 using namespace needleplan;
+using testing_support::chainDifference;
 using testing_support::examplePath;
+using testing_support::sameBits;
 
 namespace
 {
-    bool sameBits(double a, double b)
-    {
-        return std::memcmp(&a, &b, sizeof a) == 0;
-    }
-
-    bool sameBits(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-    {
-        return sameBits(a.x(), b.x()) && sameBits(a.y(), b.y()) && sameBits(a.z(), b.z());
-    }
-
-    bool sameBits(const std::vector<double> &a, const std::vector<double> &b)
-    {
-        return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-    }
-
-    /** Every number of two chains, bit for bit; empty if they are the same, else what differs. */
-    std::string chainDifference(const std::optional<InsertionChain> &a, const std::optional<InsertionChain> &b)
-    {
-        if (a.has_value() != b.has_value())
-            return "one chain is missing";
-        if (!a)
-            return {};
-        if (a->order != b->order || !sameBits(a->rotation, b->rotation) || !sameBits(a->port, b->port) ||
-            a->arcs.size() != b->arcs.size())
-            return "order, rotation, port or arc count";
-        for (std::size_t k = 0; k < a->arcs.size(); ++k)
-        {
-            const ChainArc &x = a->arcs[k], &y = b->arcs[k];
-            if (x.target != y.target || x.startsOn != y.startsOn || !sameBits(x.turnParam, y.turnParam) ||
-                !sameBits(x.spin, y.spin) || !sameBits(x.straight, y.straight) || !sameBits(x.arc.center, y.arc.center) ||
-                !sameBits(x.arc.e1, y.arc.e1) || !sameBits(x.arc.e2, y.arc.e2) || !sameBits(x.arc.radius, y.arc.radius) ||
-                !sameBits(x.arc.angle, y.arc.angle))
-                return "arc " + std::to_string(k);
-        }
-        return {};
-    }
-
     /** Runs the map of \e problem with \e settings plainly and fast and expects the same bits;
         returns the number of feasible ports. */
     std::size_t expectSameMaps(const Problem &problem, SearchSettings settings, const std::string &what)

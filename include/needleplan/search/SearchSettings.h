@@ -112,7 +112,8 @@ namespace needleplan
         /** \brief How the target order is searched, as resolved (orderSearchFor(): a problem's
             automatic choice is exhaustive for the few targets a default search is given). */
         OrderSearch orderSearch{OrderSearch::Exhaustive};
-        /** \brief Partial chains the beam search keeps per depth (also the seed of branch and bound). */
+        /** \brief Partial chains the beam search keeps per depth (branch and bound runs the beam too
+            where chains tie for the least damage: the beam's is then the answer if it is one). */
         unsigned beamWidth{defaults::kBeamWidth};
         /** \brief Intermediate turns allowed per target (0: the paper's single arcs): a target may
             be reached by up to this many more arcs, each joined to the next by a spin where it
