@@ -32,19 +32,54 @@ namespace needleplan
             return -1.0;
         }
 
-        void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out)
+        /** The spin from \e bevel to the bevel of \e next (-next.e1), about its heading (next.e2). */
+        double spinTowards(const Eigen::Vector3d &bevel, const Arc &next)
         {
-            if (out.count < out.points.size() && turningPointAt(arc, s, target, out.points[out.count]))
+            return signedAngle(bevel, -next.e1, next.e2);
+        }
+
+        /** turningPointAt(), with out.spin left NaN unless \e withSpin. */
+        bool turnAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out, bool withSpin)
+        {
+            const double r = arc.radius;
+            // Arc::pointAt, headingAt and bevelAt, the same expressions from one sine and cosine.
+            const double cosS = std::cos(s);
+            const double sinS = std::sin(s);
+            const Eigen::Vector3d point = arc.center + r * (arc.e1 * cosS + arc.e2 * sinS);
+            const Eigen::Vector3d heading = -arc.e1 * sinS + arc.e2 * cosS;
+            const Eigen::Vector3d bevel = -(arc.e1 * cosS + arc.e2 * sinS);
+            const Eigen::Vector3d d = target - point;
+            const double a = d.dot(heading);
+            const Eigen::Vector3d across = d - a * heading;
+            const double b = across.norm();
+            if (!(b > 1e-14 * std::max(d.norm(), r)))
+                return false;  // target on the heading line: no arc plane
+            const Eigen::Vector3d m = across / b;  // new bevel: puts the target in the new arc's plane
+
+            out.s = s;
+            out.next.radius = r;
+            out.next.center = point + r * m;
+            out.next.e1 = -m;
+            out.next.e2 = heading;
+            out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
+            out.spin = withSpin ? spinTowards(bevel, out.next) : std::numeric_limits<double>::quiet_NaN();
+            out.residual = std::abs(std::hypot(a, r - b) - r);
+            return true;
+        }
+
+        void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out, bool withSpin)
+        {
+            if (out.count < out.points.size() && turnAt(arc, s, target, out.points[out.count], withSpin))
                 ++out.count;
         }
 
         /** The turning points at the candidates \e s[0, count) that turningPointAt() gives. */
         TurningPoints turningPointsAt(const Arc &arc, const std::array<double, 2> &s, std::size_t count,
-                                      const Eigen::Vector3d &target)
+                                      const Eigen::Vector3d &target, bool withSpin = true)
         {
             TurningPoints out;
             for (std::size_t k = 0; k < count; ++k)
-                addAt(arc, s[k], target, out);
+                addAt(arc, s[k], target, out, withSpin);
             return out;
         }
     }  // namespace
@@ -59,30 +94,12 @@ namespace needleplan
 
     bool turningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out)
     {
-        const double r = arc.radius;
-        // Arc::pointAt, headingAt and bevelAt, the same expressions from one sine and cosine.
-        const double cosS = std::cos(s);
-        const double sinS = std::sin(s);
-        const Eigen::Vector3d point = arc.center + r * (arc.e1 * cosS + arc.e2 * sinS);
-        const Eigen::Vector3d heading = -arc.e1 * sinS + arc.e2 * cosS;
-        const Eigen::Vector3d bevel = -(arc.e1 * cosS + arc.e2 * sinS);
-        const Eigen::Vector3d d = target - point;
-        const double a = d.dot(heading);
-        const Eigen::Vector3d across = d - a * heading;
-        const double b = across.norm();
-        if (!(b > 1e-14 * std::max(d.norm(), r)))
-            return false;  // target on the heading line: no arc plane
-        const Eigen::Vector3d m = across / b;  // new bevel: puts the target in the new arc's plane
+        return turnAt(arc, s, target, out, true);
+    }
 
-        out.s = s;
-        out.next.radius = r;
-        out.next.center = point + r * m;
-        out.next.e1 = -m;
-        out.next.e2 = heading;
-        out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
-        out.spin = signedAngle(bevel, m, heading);
-        out.residual = std::abs(std::hypot(a, r - b) - r);
-        return true;
+    double spinAt(const Arc &arc, double s, const Arc &next)
+    {
+        return spinTowards(arc.bevelAt(s), next);
     }
 
     TurningPoints findTurningPoints(const Arc &arc, const Eigen::Vector3d &target)
@@ -193,12 +210,19 @@ namespace needleplan
             return candidates(arc, target, s, true, filter, endCos, endSin);
         }
 
-        TurningPoints screenedTurningPoints(const Arc &arc, const Eigen::Vector3d &target, double endCos,
-                                            double endSin)
+        TurningPoints screenedTurningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target, double endCos,
+                                                       double endSin)
         {
             std::array<double, 2> s{};
             const std::size_t count = candidates(arc, target, s, true, false, endCos, endSin);
-            return turningPointsAt(arc, s, count, target);
+            return turningPointsAt(arc, s, count, target, false);
+        }
+
+        TurningPoints turningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target)
+        {
+            std::array<double, 2> s{};
+            const std::size_t count = turningPointCandidates(arc, target, s);
+            return turningPointsAt(arc, s, count, target, false);
         }
     }  // namespace detail
 }  // namespace needleplan

@@ -27,9 +27,14 @@ namespace needleplan::detail
 
     /** findTurningPoints(arc, target), the same turning points, from
         screenedTurningPointCandidates() without the reachability filter: for the waypoints,
-        which most arcs miss. */
-    TurningPoints screenedTurningPoints(const Arc &arc, const Eigen::Vector3d &target, double endCos,
-                                        double endSin);
+        which most arcs miss. Their spins are NaN: spinAt() gives each one's, for the few a
+        search keeps. */
+    TurningPoints screenedTurningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target, double endCos,
+                                                   double endSin);
+
+    /** findTurningPoints(arc, target), the same turning points but for their spins, which are
+        NaN (spinAt()). */
+    TurningPoints turningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target);
 }  // namespace needleplan::detail
 
 #endif

@@ -399,7 +399,7 @@ namespace needleplan::detail
                               double ceiling, std::vector<int> &added) const
     {
         const Arc last = legs.back().arc;  // a copy: legs grows below
-        for (const TurningPoint &tp : findTurningPoints(last, targets_[std::size_t(target)]))
+        for (const TurningPoint &tp : turningPointsWithoutSpin(last, targets_[std::size_t(target)]))
             if (isUsableTurn(tp) && !(pathCost(tree, node, legs, tp) > ceiling))
                 commitLegs(tree, node, legs, tp, target, added);
         if (turnsLeft == 0)
@@ -407,7 +407,7 @@ namespace needleplan::detail
         // A leg is half a circle: the screen rules out the roots on its far half.
         constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
         for (const Eigen::Vector3d &waypoint : settings_.waypoints)
-            for (const TurningPoint &tp : screenedTurningPoints(last, waypoint, kUnknown, kUnknown))
+            for (const TurningPoint &tp : screenedTurningPointsWithoutSpin(last, waypoint, kUnknown, kUnknown))
             {
                 if (!isUsableTurn(tp))
                     continue;
@@ -415,7 +415,6 @@ namespace needleplan::detail
                 Leg next;
                 next.arc = extendedLeg(tp.next);
                 next.turnParam = tp.s;
-                next.spin = tp.spin;
                 if (legProvablyAbove(tree, node, next.arc, target, ceiling))
                     continue;
                 legs.push_back(next);
@@ -456,7 +455,9 @@ namespace needleplan::detail
             via.parent = previous;
             via.branchFrom = i == 0 ? leg.branchFrom : previous;
             via.turnParam = leg.turnParam;
-            via.spin = leg.spin;
+            // The spins of the few paths kept, from the arc each leg leaves (none at the port).
+            const Arc *from = i > 0 ? &legs[i - 1].arc : (leg.branchFrom >= 0 ? &tree[leg.branchFrom].arc : nullptr);
+            via.spin = from != nullptr ? spinAt(*from, leg.turnParam, leg.arc) : 0.0;
             via.cost = (previous >= 0 ? tree[previous].cost : 0.0) + via.arc.length();
             via.rotation = previous >= 0 ? tree[previous].rotation : leg.rotation;
             via.spins = previous < 0 ? 0 : tree[previous].spins + (i == 0 ? leg.spinsBack : 0) + 1;
@@ -470,6 +471,7 @@ namespace needleplan::detail
             previous = tree.add(via);
         }
         CandidateTree::Node child = nodeFrom(tree, previous, previous, last, target);
+        child.spin = spinAt(legs.back().arc, last.s, last.next);
         child.spins = tree[previous].spins + 1;
         child.pattern = false;
         if (!withinArcLimits(child.arc, limits) || !withinLength(child.cost, limits))
@@ -634,7 +636,6 @@ namespace needleplan::detail
             leg.arc = extendedLeg(tp.next);
             leg.branchFrom = on;
             leg.turnParam = tp.s;
-            leg.spin = tp.spin;
             leg.spinsBack = spinsBack;
             if (legProvablyAbove(tree, node, leg.arc, target, ceiling))
                 continue;
@@ -658,7 +659,7 @@ namespace needleplan::detail
         // Most waypoints have no turning point on the arc: screened, they cost no acos or atan2.
         const double endCos = std::cos(reachable.angle), endSin = std::sin(reachable.angle);
         for (const Eigen::Vector3d &waypoint : settings_.waypoints)
-            for (const TurningPoint &tp : screenedTurningPoints(reachable, waypoint, endCos, endSin))
+            for (const TurningPoint &tp : screenedTurningPointsWithoutSpin(reachable, waypoint, endCos, endSin))
                 if (!(tp.residual > limit::kTurningPointResidual * radius_) && allowedForwardAngle(tp.next))
                     scan.turns.push_back(tp);
         return scan.turns;

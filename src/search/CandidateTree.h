@@ -214,7 +214,6 @@ namespace needleplan::detail
             Arc arc;                // on its forward half circle
             int branchFrom{-1};     // the first leg: the channel arc it starts on (-1 at the port)
             double turnParam{0.0};  // where it starts on the arc before
-            double spin{0.0};       // the spin there
             unsigned spinsBack{0};  // the first leg: spins back to reach its start
             double rotation{0.0};   // a leg from the port: its rotation
             double end{0.0};        // where the next leg starts on it

@@ -124,12 +124,31 @@ TEST(TurningPoints, ClosedFormFindsEveryRootTheReferenceSolverFinds)
     EXPECT_GT(twoRoots, 10);
 }
 
-TEST(TurningPoints, ScreenedTurningPointsAreFindTurningPointsBitForBit)
+namespace
+{
+    /** Expects \e got to be \e expected bit for bit but for the spins, which must be NaN, and
+        spinAt() to give each expected spin bit for bit. */
+    void expectSameButSpins(const Arc &arc, const TurningPoints &got, const TurningPoints &expected, int i)
+    {
+        ASSERT_EQ(got.count, expected.count) << "case " << i;
+        for (std::size_t k = 0; k < expected.count; ++k)
+        {
+            TurningPoint spun = got.points[k];
+            EXPECT_TRUE(std::isnan(spun.spin)) << "case " << i;
+            spun.spin = spinAt(arc, spun.s, spun.next);
+            EXPECT_EQ(std::memcmp(&spun, &expected.points[k], sizeof(TurningPoint)), 0)
+                << "case " << i << ", turning point " << k;
+        }
+    }
+}  // namespace
+
+TEST(TurningPoints, ScreenedAndSpinlessTurningPointsAreFindTurningPointsBitForBit)
 {
     // The waypoints' screen may only skip targets that findTurningPoints finds nothing for: the
     // same turning points, bit for bit, on arcs up to and beyond half a turn, on the half circles
     // the legs through waypoints are, with the end's direction given and not, and for targets
-    // on, near and far from the reachable tori.
+    // on, near and far from the reachable tori. Their spins come later, from spinAt(), the
+    // very same doubles.
     RandomGeometry random(41);
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
     int found = 0, missed = 0;
@@ -144,13 +163,12 @@ TEST(TurningPoints, ScreenedTurningPointsAreFindTurningPointsBitForBit)
                                      random.uniform(0.0, kPi)) + random.point(1e-9 * arc.radius);
         const bool endGiven = i % 2 == 0;
         const TurningPoints expected = findTurningPoints(arc, target);
-        const TurningPoints screened =
-            detail::screenedTurningPoints(arc, target, endGiven ? std::cos(arc.angle) : kUnknown,
-                                          endGiven ? std::sin(arc.angle) : kUnknown);
-        ASSERT_EQ(screened.count, expected.count) << "case " << i;
-        for (std::size_t k = 0; k < expected.count; ++k)
-            EXPECT_EQ(std::memcmp(&screened.points[k], &expected.points[k], sizeof(TurningPoint)), 0)
-                << "case " << i << ", turning point " << k;
+        expectSameButSpins(arc,
+                           detail::screenedTurningPointsWithoutSpin(arc, target,
+                                                                    endGiven ? std::cos(arc.angle) : kUnknown,
+                                                                    endGiven ? std::sin(arc.angle) : kUnknown),
+                           expected, i);
+        expectSameButSpins(arc, detail::turningPointsWithoutSpin(arc, target), expected, i);
         found += expected.count > 0;
         missed += expected.count == 0;
     }

@@ -54,6 +54,11 @@ namespace needleplan
         lies on the heading line (no arc plane is defined). */
     bool turningPointAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out);
 
+    /** \brief The spin at parameter \e s of \e arc that turns its bevel into the plane of
+        \e next, a new arc leaving there: turningPointAt()'s TurningPoint::spin, the same double,
+        for searches that need it only for the few turning points they keep. */
+    double spinAt(const Arc &arc, double s, const Arc &next);
+
     /** \brief g(s) of the one-dimensional formulation: zero iff one spin and one arc of radius R
         from Q(s) reach the target. Exposed for tests and for independent root finders. */
     double turningFunction(const Arc &arc, double s, const Eigen::Vector3d &target);
