@@ -194,16 +194,17 @@ namespace needleplan::detail
         {
             if (exhausted())
                 break;
-            // Roots are pattern chains and in increasing key: the first that cannot win ends it,
-            // but for the ties among complete chains (one target) as cheap as the best.
-            if (prunable(root, key))
-            {
-                if (!single || key > (wantsPattern() ? bestPattern_ : best_))
-                    break;
+            // Roots come in increasing key: once one can beat neither the best nor the best
+            // pattern chain (where it is searched for), no later one can, but for the ties
+            // among complete chains (one target). A root through a waypoint is no pattern
+            // chain: it may be cut where a later pattern root is not.
+            const double last = wantsPattern() ? bestPattern_ : best_;  // never below best_
+            if (key > last || (key == last && !single))
+                break;
+            if (!prunable(root, key))
+                descend(root, 0);
+            else if (single)
                 noteTie(root);
-                continue;
-            }
-            descend(root, 0);
         }
         if (growth_.settings().alsoPattern && !wantsPattern())
             found_.pattern = found_.best;  // every chain is one of the paper's pattern

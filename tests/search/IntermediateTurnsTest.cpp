@@ -115,9 +115,11 @@ TEST(IntermediateTurns, MoreTurnsNeverCostDamageAndEveryPlanReplays)
 
 TEST(IntermediateTurns, BranchAndBoundAgreesWithBruteForce)
 {
-    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    // One to three targets. With one, every first arc is a whole plan: where the best takes a
+    // turn, the paper's pattern's best is a plan further down branch and bound's ranking.
+    for (std::uint64_t seed = 1; seed <= 9; ++seed)
     {
-        Problem problem = tinyProblem(2 + seed % 2, seed % 3, 700 + seed);
+        Problem problem = tinyProblem(1 + seed % 3, seed % 3, 700 + seed);
         problem.intermediateTurns = 1;
         problem.treeOfArcs = seed % 2 == 0;
         SCOPED_TRACE("seed " + std::to_string(seed));
@@ -130,9 +132,14 @@ TEST(IntermediateTurns, BranchAndBoundAgreesWithBruteForce)
         if (!exact.plan.feasible)
             continue;
         EXPECT_EQ(exact.plan.tissueDamage, brute.plan.tissueDamage);
+        ASSERT_EQ(exact.patternPlan.feasible, brute.patternPlan.feasible);
         EXPECT_EQ(exact.patternPlan.tissueDamage, brute.patternPlan.tissueDamage);
-        const replay::Report report = testing_support::replayInProblem(exact.plan, problem);
-        EXPECT_TRUE(report.ok) << report.summary();
+        for (const Plan *plan : {&exact.plan, &exact.patternPlan})
+            if (plan->feasible)
+            {
+                const replay::Report report = testing_support::replayInProblem(*plan, problem);
+                EXPECT_TRUE(report.ok) << report.summary();
+            }
     }
 }
 
