@@ -366,12 +366,14 @@ namespace needleplan
             }
         }
         const bool stopped = stopPoll.now();
-        if (stopped && !found.best && settings_.orderSearch != OrderSearch::Exhaustive)
+        if (stopped && settings_.orderSearch != OrderSearch::Exhaustive)
         {
-            // Stopped before the beam completed a chain: a narrow beam takes milliseconds and
-            // gives the best plan so far a chance to exist.
+            // Stopped before the beam completed a chain, or branch and bound early, when its plan
+            // so far may be poor: a narrow beam takes milliseconds, and its plan is kept if better.
             const detail::ChainGrowth growth(radius_, targets_, validator_, settings_);
-            found.best = detail::beamSearch(growth, port, rotations_, kStoppedBeamWidth);
+            std::optional<InsertionChain> quick = detail::beamSearch(growth, port, rotations_, kStoppedBeamWidth);
+            if (quick && (!found.best || quick->damage() < found.best->damage()))
+                found.best = std::move(quick);
         }
         if (finished != nullptr)
             *finished = !stopped;

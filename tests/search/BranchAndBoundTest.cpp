@@ -124,3 +124,51 @@ TEST(BranchAndBound, AmongChainsOfEqualDamageTheBeamsIsTheAnswer)
     EXPECT_GT(tied, 0u);
     EXPECT_GT(beamsDiffer, 0u);
 }
+
+TEST(BranchAndBound, AStoppedSearchAnswersAtLeastAsWellAsTheQuickBeam)
+{
+    // Stopped early (OMPL's time limit), a port still gets a plan no worse than the narrow beam
+    // a stopped port falls back on, even where branch and bound had found a plan of its own.
+    std::size_t worseBefore = 0, ports = 0;
+    for (const std::uint64_t seed : {3, 4, 5})
+    {
+        RandomProblemSpec spec;
+        spec.targets = 6;
+        spec.seed = seed;
+        spec.ports = PortGrid{0.2, 0.8, 0.2, 0.8, 0.0, 2, 2};
+        spec.rotationSamples = 24;
+        Problem problem = randomProblem(spec);
+        problem.orderSearch = OrderSearch::BranchAndBound;
+        const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+        const SearchSettings settings = settingsFor(problem, 1);
+        const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
+        const detail::ChainGrowth growth(problem.radius, problem.targets, &validator, settings);
+        const std::vector<double> rotations = rotationsOf(settings.rotationSamples);
+        for (std::size_t p = 0; p < problem.ports.size(); ++p)
+        {
+            const Eigen::Vector3d port = problem.ports.port(p);
+            const std::optional<InsertionChain> quick = detail::beamSearch(growth, port, rotations, 16);
+            for (const int polls : {1, 40, 400})
+            {
+                int asked = 0;
+                const StopRequest stop = [&asked, polls] { return ++asked > polls; };
+                bool finished = true;
+                const BestChains got = search.bestChainsOverOrders(port, stop, &finished);
+                if (finished)
+                    continue;
+                ++ports;
+                if (quick)
+                {
+                    ASSERT_TRUE(got.best.has_value()) << "seed " << seed << ", port " << p;
+                    EXPECT_LE(got.best->damage(), quick->damage()) << "seed " << seed << ", port " << p;
+                }
+                detail::BranchAndBound partial(growth, port, rotations, stop);
+                asked = 0;
+                const BestChains own = partial.solve();
+                worseBefore += quick && own.best && own.best->damage() > quick->damage() ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(ports, 0u);
+    EXPECT_GT(worseBefore, 0u);  // branch and bound's own plan so far is sometimes the worse
+}
