@@ -9,6 +9,7 @@
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/SearchSettingsFor.h"
 #include "support/ChainBits.h"
+#include "support/SeededProblems.h"
 
 #include <gtest/gtest.h>
 
@@ -132,12 +133,7 @@ TEST(BranchAndBound, AStoppedSearchAnswersAtLeastAsWellAsTheQuickBeam)
     std::size_t worseBefore = 0, ports = 0;
     for (const std::uint64_t seed : {3, 4, 5})
     {
-        RandomProblemSpec spec;
-        spec.targets = 6;
-        spec.seed = seed;
-        spec.ports = PortGrid{0.2, 0.8, 0.2, 0.8, 0.0, 2, 2};
-        spec.rotationSamples = 24;
-        Problem problem = randomProblem(spec);
+        Problem problem = randomProblem(testing_support::seededSpec(seed, 6, 0, 2, 24));
         problem.orderSearch = OrderSearch::BranchAndBound;
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
         const SearchSettings settings = settingsFor(problem, 1);
