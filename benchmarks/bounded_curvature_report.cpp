@@ -18,6 +18,7 @@
 #include "needleplan/search/AnalyticArcValidator.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/SearchSettingsFor.h"
+#include "support/ProgramArguments.h"
 #include "support/TimedSearch.h"
 
 #include <nlopt.hpp>
@@ -315,10 +316,12 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    const std::string path = argc > 1 ? argv[1] : NEEDLEPLAN_EXAMPLE1;
-    const int cases = argc > 2 ? std::max(1, std::atoi(argv[2])) : 12;
+    const benchmark_support::PositionalArguments arguments("bounded_curvature_report", argc, argv,
+                                                           {"PROBLEM.json", "CASES"});
+    const std::string path = arguments.text(0, NEEDLEPLAN_EXAMPLE1);
+    const int cases = int(arguments.count(1, 12, 1));
     const Problem problem = readProblemFile(path);
     std::printf("%s: %zu targets, %zu x %zu ports, N12 = %u, 2 threads\n", path.c_str(), problem.targets.size(),
                 problem.ports.nx, problem.ports.ny, problem.rotationSamples);
@@ -337,4 +340,9 @@ int main(int argc, char **argv)
     singleTargetBattery(10000);
     randomBattery(cases);
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("bounded_curvature_report", argc, argv, run);
 }

@@ -6,6 +6,7 @@
 // Usage: convergence_study [OUT.csv] [pattern|tree]
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/solver/ProblemSolver.h"
+#include "support/ProgramArguments.h"
 
 #include <cmath>
 #include <cstdio>
@@ -26,10 +27,15 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    const std::string out = argc > 1 ? argv[1] : "convergence.csv";
-    const bool tree = argc > 2 && std::string(argv[2]) == "tree";
+    const benchmark_support::PositionalArguments arguments("convergence_study", argc, argv,
+                                                           {"OUT.csv", "pattern|tree"});
+    const std::string out = arguments.text(0, "convergence.csv");
+    const std::string search = arguments.text(1, "pattern");
+    if (search != "pattern" && search != "tree")
+        throw std::invalid_argument("the search must be 'pattern' or 'tree', not '" + search + "'");
+    const bool tree = search == "tree";
     Problem problem = readProblemFile(NEEDLEPLAN_EXAMPLE1);
     problem.ports.nx = problem.ports.ny = 11;
     problem.treeOfArcs = tree;
@@ -60,4 +66,9 @@ int main(int argc, char **argv)
     }
     std::printf("\nwritten: %s\n", out.c_str());
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("convergence_study", argc, argv, run);
 }

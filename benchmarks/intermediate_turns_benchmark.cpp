@@ -5,9 +5,11 @@
 // the answers (which must be equal: a mismatch is printed). 2 threads.
 // Usage: intermediate_turns_benchmark [--grid 11] [--turns 1] [--threads 2] [--exhaustive 1]
 #include "needleplan/plan/ProblemReader.h"
+#include "needleplan/plan/ProblemValidation.h"
 #include "needleplan/search/AnalyticArcValidator.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/SearchSettingsFor.h"
+#include "support/ProgramArguments.h"
 #include "support/TimedSearch.h"
 
 #include <boost/program_options.hpp>
@@ -54,7 +56,7 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     Options options;
     po::options_description description("intermediate_turns_benchmark options");
@@ -72,6 +74,7 @@ int main(int argc, char **argv)
     Problem problem = readProblemFile(NEEDLEPLAN_EXAMPLE1);
     problem.ports.nx = problem.ports.ny = options.grid;
     problem.intermediateTurns = options.turns;
+    validateProblem(problem);  // the grid and the turns as a problem file would have them
     std::printf("Example 1, %u x %u ports, up to %u intermediate turns per target, %u threads\n\n", options.grid,
                 options.grid, options.turns, options.threads);
     std::printf("| order search | with the cuts s | without s | speed-up | least damage |\n|---|---|---|---|---|\n");
@@ -79,4 +82,9 @@ int main(int argc, char **argv)
     if (options.exhaustive)
         compare("exhaustive", problem, OrderSearch::Exhaustive, options);
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("intermediate_turns_benchmark", argc, argv, run);
 }

@@ -13,6 +13,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/plan/ProblemWriter.h"
 #include "needleplan/plan/RandomProblem.h"
+#include "support/ProgramArguments.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -22,14 +23,10 @@
 using namespace needleplan;
 namespace fs = std::filesystem;
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    if (argc != 2)
-    {
-        std::fprintf(stderr, "usage: make_problem_suite OUT_DIR\n");
-        return 1;
-    }
-    const fs::path out = fs::absolute(argv[1]);
+    const benchmark_support::PositionalArguments arguments("make_problem_suite", argc, argv, {"OUT_DIR"}, 1);
+    const fs::path out = fs::absolute(arguments.text(0, ""));
     fs::create_directories(out);
     const fs::path vessel = fs::path(NEEDLEPLAN_SOURCE_DIR) / "examples" / "meshes" / "vessel.obj";
     int written = 0;
@@ -68,4 +65,9 @@ int main(int argc, char **argv)
     ++written;
     std::printf("wrote %d problems to %s\n", written, out.string().c_str());
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("make_problem_suite", argc, argv, run);
 }

@@ -9,6 +9,7 @@
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/AnalyticArcValidator.h"
 #include "needleplan/solver/ProblemSolver.h"
+#include "support/ProgramArguments.h"
 
 #include <algorithm>
 #include <chrono>
@@ -80,10 +81,11 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    const std::string path = argc > 1 ? argv[1] : NEEDLEPLAN_EXAMPLE1;
-    const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+    const benchmark_support::PositionalArguments arguments("map_benchmark", argc, argv, {"PROBLEM.json", "REPEATS"});
+    const std::string path = arguments.text(0, NEEDLEPLAN_EXAMPLE1);
+    const int repeats = int(arguments.count(1, 5, 1));
     const Problem problem = readProblemFile(path);
     std::vector<Config> configs = {{false, true, 1},  {false, false, 1}, {false, true, 2},
                                    {false, false, 2}, {true, true, 1},   {true, true, 2},
@@ -133,4 +135,9 @@ int main(int argc, char **argv)
         std::printf("  with bounded curvature        : %.6f (pattern), %.6f (tree)\n", boundedPattern.best->damage(),
                     boundedTree.best->damage());
     return identical ? 0 : 1;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("map_benchmark", argc, argv, run);
 }

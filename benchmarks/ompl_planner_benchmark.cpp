@@ -8,6 +8,7 @@
 #include "needleplan/planners/ProblemSetup.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
+#include "support/ProgramArguments.h"
 
 #include <ompl/util/Console.h>
 
@@ -51,10 +52,11 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+    const benchmark_support::PositionalArguments arguments("ompl_planner_benchmark", argc, argv, {"REPEATS"});
+    const int repeats = int(arguments.count(0, 3, 1));
     const Problem problem = readProblemFile(NEEDLEPLAN_EXAMPLE1);
     std::printf("Example 1, full map; median of %d runs\n\n  %-34s %-8s %10s %14s\n", repeats, "solver", "threads",
                 "seconds", "tissue damage");
@@ -79,4 +81,9 @@ int main(int argc, char **argv)
                     omplDamage == libraryDamage ? "yes" : "NO");
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("ompl_planner_benchmark", argc, argv, run);
 }

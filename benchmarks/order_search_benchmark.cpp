@@ -10,6 +10,7 @@
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "needleplan/search/AnalyticArcValidator.h"
+#include "support/ProgramArguments.h"
 
 #include <boost/program_options.hpp>
 
@@ -94,11 +95,13 @@ namespace
             std::cout << description;
             std::exit(0);
         }
+        if (o.grid < 1 || o.seeds < 1)
+            throw po::error("--grid and --seeds must be at least 1");
         return o;
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     const Options options = parse(argc, argv);
     std::printf("order search scaling: %u seeds per n, %ux%u ports, %u rotations, %zu spheres, beam width %u, "
@@ -160,4 +163,9 @@ int main(int argc, char **argv)
         std::fflush(stdout);
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("order_search_benchmark", argc, argv, run);
 }

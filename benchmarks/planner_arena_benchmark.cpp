@@ -38,6 +38,7 @@
 #include "needleplan/statespaces/ArcMotionValidator.h"
 #include "needleplan/statespaces/EnvironmentValidityChecker.h"
 #include "needleplan/validity/ObstacleEnvironment.h"
+#include "support/ProgramArguments.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -381,18 +382,15 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    if (argc != 3)
-    {
-        std::cerr << "usage: planner_arena_benchmark CONFIG.json OUT_DIR\n";
-        return 1;
-    }
+    const benchmark_support::PositionalArguments arguments("planner_arena_benchmark", argc, argv,
+                                                           {"CONFIG.json", "OUT_DIR"}, 2);
     try
     {
-        const Config config = readConfig(argv[1]);
+        const Config config = readConfig(arguments.text(0, ""));
         ompl::RNG::setSeed(config.seed);  // before any planner exists: every run draws from it
-        const fs::path out = argv[2];
+        const fs::path out = arguments.text(1, "");
         fs::create_directories(out / "logs");
         json baselines = json::object();
         for (const fs::path &problemFile : config.problems)
@@ -459,4 +457,9 @@ int main(int argc, char **argv)
         std::cerr << "planner_arena_benchmark: " << e.what() << "\n";
         return 1;
     }
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("planner_arena_benchmark", argc, argv, run);
 }

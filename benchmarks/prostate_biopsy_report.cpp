@@ -23,6 +23,7 @@
 #include "needleplan/solver/PunctureSplit.h"
 #include "needleplan/validity/PathClearance.h"
 #include "needleplan/validity/ProblemArcValidator.h"
+#include "support/ProgramArguments.h"
 
 #include <atomic>
 #include <chrono>
@@ -235,11 +236,13 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
+    const benchmark_support::PositionalArguments arguments("prostate_biopsy_report", argc, argv,
+                                                           {"PROBLEM.json", "THREADS"});
     const std::string path =
-        argc > 1 ? argv[1] : std::string(NEEDLEPLAN_SOURCE_DIR) + "/examples/prostate_biopsy/problem.json";
-    const unsigned threads = argc > 2 ? unsigned(std::stoul(argv[2])) : 2;
+        arguments.text(0, std::string(NEEDLEPLAN_SOURCE_DIR) + "/examples/prostate_biopsy/problem.json");
+    const unsigned threads = unsigned(arguments.count(1, 2, 1));
     const auto start = Clock::now();
     const Problem problem = readProblemFile(path);
     const double reading = secondsSince(start);
@@ -275,4 +278,9 @@ int main(int argc, char **argv)
                 "surface along the path (sampled every 0.25 mm; ClearanceMeter, FCL on the meshes as read)\n",
                 0.5 * problem.needleDiameter);
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("prostate_biopsy_report", argc, argv, run);
 }

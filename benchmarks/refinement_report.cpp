@@ -9,6 +9,7 @@
 #include "needleplan/search/ContinuousBound.h"
 #include "needleplan/search/Refinement.h"
 #include "needleplan/solver/ProblemSolver.h"
+#include "support/ProgramArguments.h"
 
 #include <chrono>
 #include <cstdio>
@@ -73,10 +74,12 @@ namespace
     }
 }  // namespace
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
-    const int seeds = argc > 1 ? std::atoi(argv[1]) : 2;
-    const std::size_t cells = argc > 2 ? std::size_t(std::atol(argv[2])) : 20000;
+    const benchmark_support::PositionalArguments arguments("refinement_report", argc, argv,
+                                                           {"SEEDS", "CERTIFICATE_CELLS"});
+    const int seeds = int(arguments.count(0, 2, 0));
+    const std::size_t cells = std::size_t(arguments.count(1, 20000, 1));
     std::printf("| problem | grid | grid, 3600 rotations | coordinate descent | refinement | certificate "
                 "(lower bound) | refinement within |\n|---|---|---|---|---|---|---|\n");
     report("Example 1", readProblemFile(NEEDLEPLAN_EXAMPLE1), cells);
@@ -94,4 +97,9 @@ int main(int argc, char **argv)
                 report(name, randomProblem(spec), cells);
             }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    return benchmark_support::guardedMain("refinement_report", argc, argv, run);
 }

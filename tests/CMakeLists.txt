@@ -81,6 +81,13 @@ target_compile_definitions(test_consumer PRIVATE ${NEEDLEPLAN_TEST_DEFINITIONS}
 add_test(NAME ompl_consumer_plan_replays COMMAND test_consumer)
 set_tests_properties(ompl_consumer_plan_replays PROPERTIES FIXTURES_REQUIRED consumer_plan)
 
+# The benchmark programs' command lines: bad ones refused in one line, never an abort.
+if(TARGET map_benchmark)
+  add_test(NAME benchmark_programs_refuse_bad_arguments
+    COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/check_arguments.sh
+      ${PROJECT_BINARY_DIR}/benchmarks ${PROJECT_SOURCE_DIR})
+endif()
+
 # The benchmark pipeline's smoke run: config -> OMPL logs -> Planner Arena database -> plots and
 # summary (scripts/benchmark.sh), then a test that checks the files and replays every answer.
 # OMPL's Benchmark keeps a few allocations to exit, so leak checks are off for the run alone.
