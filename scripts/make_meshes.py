@@ -5,6 +5,7 @@
 """
 import math
 import os
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -49,6 +50,8 @@ def cube(cx, cy, cz, h):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 1:
+        sys.exit("usage: scripts/make_meshes.py (no arguments: it rewrites the meshes listed above)")
     v, f = cylinder_x(0.05, 0.95, 0.5, 0.7, 0.04, 32)
     v2, f2 = cylinder_x(0.05, 0.95, 0.24, 0.72, 0.04, 32)
     f += [tuple(i + len(v) for i in face) for face in f2]

@@ -65,7 +65,29 @@ check_example() {
     done
 }
 
+# check_convergence_plot: plot_convergence.py draws a small CSV and refuses a broken one in one
+# line (exit 1), not with a traceback.
+check_convergence_plot() {
+    csv="$WORK_DIR/convergence.csv"
+    printf 'n12,norm,error,ports_left_out\n21,3.1,0.01,0\n31,3.05,0.004,0\n41,3.04,0,0\n' >"$csv"
+    rm -f "$WORK_DIR/convergence.png"
+    "$PYTHON" "$SOURCE_DIR/scripts/plot_convergence.py" "$csv" "$WORK_DIR/convergence.png" \
+        || fail "plot_convergence.py exited with status $?"
+    check_png "$WORK_DIR/convergence.png"
+    printf 'n12,norm\n21,x\n' >"$WORK_DIR/broken.csv"
+    for input in "$WORK_DIR/broken.csv" "$WORK_DIR/missing.csv"; do
+        status=0
+        "$PYTHON" "$SOURCE_DIR/scripts/plot_convergence.py" "$input" "$WORK_DIR/broken.png" \
+            2>"$WORK_DIR/broken.err" || status=$?
+        [ "$status" -eq 1 ] || fail "plot_convergence.py on $input: status $status, not 1"
+        [ "$(wc -l <"$WORK_DIR/broken.err")" -eq 1 ] && grep -q "^plot_convergence.py: $input: " "$WORK_DIR/broken.err" \
+            || fail "plot_convergence.py on $input: $(cat "$WORK_DIR/broken.err")"
+    done
+    echo "check_plots: ok: plot_convergence.py draws a CSV and refuses broken ones"
+}
+
 mkdir -p "$WORK_DIR"
+check_convergence_plot
 check_example paper_example1 "$WORK_DIR"
 check_example paper_example2 "$WORK_DIR/example2"
 check_example prostate_biopsy/problem "$WORK_DIR/prostate_biopsy"
