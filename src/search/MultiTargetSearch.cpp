@@ -107,22 +107,6 @@ namespace needleplan
         }
     }
 
-    void MultiTargetSearch::grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
-                                 const std::vector<int> &order, std::size_t depth, double ceiling,
-                                 std::vector<int> &leaves) const
-    {
-        if (depth + 1 == order.size())
-        {
-            leaves.push_back(node);
-            return;
-        }
-        std::vector<int> children;
-        growth.addChildren(tree, node, order[depth + 1], children, ceiling);
-        for (int child : children)
-            if (!growth.provablyAbove(tree, child, ceiling))
-                grow(tree, growth, child, order, depth + 1, ceiling, leaves);
-    }
-
     std::optional<InsertionChain> MultiTargetSearch::bestChain(const Eigen::Vector3d &port,
                                                                const std::vector<int> &order) const
     {
@@ -174,40 +158,70 @@ namespace needleplan
         return bestChainsBelow(growth, port, order, rotations, ceiling);
     }
 
+    namespace
+    {
+        /** Grows every chain continuing from \e node (the arc reaching order[depth]) that may
+            cost \e ceiling or less, depth first, and gives each complete one to \e offer; each
+            child's branch is dropped from \e tree once it is done. */
+        template <class Offer>
+        void growDepthFirst(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
+                            const std::vector<int> &order, std::size_t depth, double ceiling, Offer &offer)
+        {
+            if (depth + 1 == order.size())
+                return offer(node);
+            std::vector<int> children;
+            growth.addChildren(tree, node, order[depth + 1], children, ceiling);
+            const std::size_t afterChildren = tree.nodes.size();
+            for (int child : children)
+            {
+                if (!growth.provablyAbove(tree, child, ceiling))
+                    growDepthFirst(tree, growth, child, order, depth + 1, ceiling, offer);
+                tree.truncate(afterChildren);
+            }
+        }
+    }  // namespace
+
     BestChains MultiTargetSearch::bestChainsBelow(const detail::ChainGrowth &growth, const Eigen::Vector3d &port,
                                                   const std::vector<int> &order, const std::vector<double> &rotations,
                                                   double ceiling) const
     {
         // Enumerate every chain (closed-form turning points make that as cheap as pruning
-        // would), then validate in order of damage: the first valid one is the answer, and
-        // arcs of cheaper chains that turned out blocked are never checked twice.
+        // would), depth first: the answer is the valid chain of least damage, ties to the one
+        // enumerated first (rotation index, then turning point in increasing s), which is the
+        // first valid one in order of damage. Only a chain that beats the best so far is
+        // checked, and a branch's nodes go once it is done: the tree holds only the chain being
+        // grown and the siblings of its arcs.
         const bool alsoPattern = growth.settings().alsoPattern;
-        detail::CandidateTree tree;
-        std::vector<int> roots, leaves;
-        growth.addRoots(tree, port, order[0], order.size() > 1 ? order[1] : -1, rotations, roots);
-        for (int root : roots)
-            if (!growth.provablyAbove(tree, root, ceiling))
-                grow(tree, growth, root, order, 0, ceiling, leaves);
-        // Ties keep the chain found first (rotation index, then turning point in increasing s).
-        std::stable_sort(leaves.begin(), leaves.end(),
-                         [&tree](int a, int b) { return tree[a].cost < tree[b].cost; });
-        // The paper's pattern is a subset of the tree's chains, in the same relative order, so
-        // one ranking gives both bests; the arcs' validity is shared between them.
         BestChains found;
-        for (int leaf : leaves)
-        {
-            const bool pattern = !found.pattern && tree[leaf].pattern;
-            if ((found.best && !pattern) || !growth.withinSpinLimit(tree, leaf))
-                continue;
-            if (!growth.isChainValid(tree, leaf))
-                continue;
+        double bestCost = kInfinity, bestPatternCost = kInfinity;
+        detail::CandidateTree tree;
+        auto offer = [&](int leaf) {
+            const double cost = tree[leaf].cost;
+            const bool better = cost < bestCost;
+            const bool betterPattern = alsoPattern && tree[leaf].pattern && cost < bestPatternCost;
+            if (!(better || betterPattern) || !growth.withinSpinLimit(tree, leaf) ||
+                !growth.isChainValid(tree, leaf))
+                return;
             growth.completeSpins(tree, leaf);
-            if (!found.best)
+            if (better)
+            {
+                bestCost = cost;
                 found.best = tree.chainOf(leaf, port);
-            if (pattern && alsoPattern)
+            }
+            if (betterPattern)
+            {
+                bestPatternCost = cost;
                 found.pattern = tree.chainOf(leaf, port);
-            if (found.pattern || !alsoPattern)
-                break;
+            }
+        };
+        std::vector<int> roots;
+        growth.addRoots(tree, port, order[0], order.size() > 1 ? order[1] : -1, rotations, roots);
+        const std::size_t afterRoots = tree.nodes.size();
+        for (int root : roots)
+        {
+            if (!growth.provablyAbove(tree, root, ceiling))
+                growDepthFirst(tree, growth, root, order, 0, ceiling, offer);
+            tree.truncate(afterRoots);
         }
         return found;
     }

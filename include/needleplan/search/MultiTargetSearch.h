@@ -140,10 +140,6 @@ namespace needleplan
         BestChains bestChainsBelow(const detail::ChainGrowth &growth, const Eigen::Vector3d &port,
                                    const std::vector<int> &order, const std::vector<double> &rotations,
                                    double ceiling) const;
-        /** Adds every chain continuing from \e node (the arc reaching order[depth]) that may cost
-            \e ceiling or less to \e tree, and the complete ones to \e leaves. */
-        void grow(detail::CandidateTree &tree, const detail::ChainGrowth &growth, int node,
-                  const std::vector<int> &order, std::size_t depth, double ceiling, std::vector<int> &leaves) const;
         std::optional<InsertionChain> beamChain(const Eigen::Vector3d &port, const SearchSettings &settings,
                                                 const StopRequest &stop = {}) const;
         DamageMaps damageMaps(const PortGrid &grid, const std::vector<std::vector<double>> &perOrder,
