@@ -4,6 +4,7 @@ add_library(needleplan_core
   geometry/Arc.cpp
   geometry/ArcDistance.cpp
   geometry/LateralReach.cpp
+  geometry/LengthBudget.cpp
   geometry/CsPath.cpp
   geometry/BoundedTurningPoints.cpp
   geometry/TipFrame.cpp

@@ -38,8 +38,29 @@ namespace needleplan
             return signedAngle(bevel, -next.e1, next.e2);
         }
 
-        /** turningPointAt(), with out.spin left NaN unless \e withSpin. */
-        bool turnAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out, bool withSpin)
+        /** What turnAt() computes of the new arc's angle. */
+        enum class NextAngle
+        {
+            exact,       ///< atan2, as turningPointAt()
+            forwardOnly  ///< only whether it lies in (0, pi): NaN if so, else no turning point
+        };
+
+        /** wrapToTwoPi(atan2(a, x)) lies in (0, pi), the same answer without the atan2 but near
+            its ends: a > 0 puts it in (0, pi], and a > 1e-9 |x| keeps it 1e-9 from both ends. */
+        bool forwardAngle(double a, double x)
+        {
+            if (!(a > 0.0))
+                return false;
+            if (a > 1e-9 * std::abs(x))
+                return true;
+            const double angle = wrapToTwoPi(std::atan2(a, x));
+            return angle > 0.0 && angle < kPi;
+        }
+
+        /** turningPointAt(), with out.spin left NaN unless \e withSpin and out.next.angle as
+            \e nextAngle says. */
+        bool turnAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out, bool withSpin,
+                    NextAngle nextAngle = NextAngle::exact)
         {
             const double r = arc.radius;
             // Arc::pointAt, headingAt and bevelAt, the same expressions from one sine and cosine.
@@ -61,25 +82,32 @@ namespace needleplan
             out.next.center = point + r * m;
             out.next.e1 = -m;
             out.next.e2 = heading;
-            out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
+            if (nextAngle == NextAngle::exact)
+                out.next.angle = wrapToTwoPi(std::atan2(a, r - b));
+            else if (forwardAngle(a, r - b))
+                out.next.angle = std::numeric_limits<double>::quiet_NaN();
+            else
+                return false;
             out.spin = withSpin ? spinTowards(bevel, out.next) : std::numeric_limits<double>::quiet_NaN();
             out.residual = std::abs(std::hypot(a, r - b) - r);
             return true;
         }
 
-        void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out, bool withSpin)
+        void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out, bool withSpin,
+                   NextAngle nextAngle)
         {
-            if (out.count < out.points.size() && turnAt(arc, s, target, out.points[out.count], withSpin))
+            if (out.count < out.points.size() && turnAt(arc, s, target, out.points[out.count], withSpin, nextAngle))
                 ++out.count;
         }
 
         /** The turning points at the candidates \e s[0, count) that turningPointAt() gives. */
         TurningPoints turningPointsAt(const Arc &arc, const std::array<double, 2> &s, std::size_t count,
-                                      const Eigen::Vector3d &target, bool withSpin = true)
+                                      const Eigen::Vector3d &target, bool withSpin = true,
+                                      NextAngle nextAngle = NextAngle::exact)
         {
             TurningPoints out;
             for (std::size_t k = 0; k < count; ++k)
-                addAt(arc, s[k], target, out, withSpin);
+                addAt(arc, s[k], target, out, withSpin, nextAngle);
             return out;
         }
     }  // namespace
@@ -294,6 +322,13 @@ namespace needleplan
             std::array<double, 2> s{};
             const std::size_t count = candidates(arc, target, s, true, false, endCos, endSin, true);
             return turningPointsAt(arc, s, count, target, false);
+        }
+
+        TurningPoints screenedAimingTurns(const Arc &arc, const Eigen::Vector3d &point, double endCos, double endSin)
+        {
+            std::array<double, 2> s{};
+            const std::size_t count = candidates(arc, point, s, true, false, endCos, endSin, true);
+            return turningPointsAt(arc, s, count, point, false, NextAngle::forwardOnly);
         }
 
         TurningPoints turningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target)

@@ -49,6 +49,12 @@ namespace needleplan::detail
     TurningPoints screenedTurningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target, double endCos,
                                                    double endSin);
 
+    /** screenedTurningPointsWithoutSpin(arc, point, endCos, endSin) for arcs that only aim at
+        \e point (a waypoint): only the turning points whose new arc reaches it turning forward
+        by an angle in (0, pi), each the same but for next.angle, which is not computed (NaN):
+        saves an atan2 each. */
+    TurningPoints screenedAimingTurns(const Arc &arc, const Eigen::Vector3d &point, double endCos, double endSin);
+
     /** findTurningPoints(arc, target), the same turning points but those that surely turn
         backward (as screenedTurningPointCandidates() leaves them out): every one a search can
         take, since its arcs after the first turn forward by less than pi. Their spins are NaN

@@ -200,6 +200,52 @@ TEST(TurningPoints, ScreenedAndSpinlessTurningPointsAreFindTurningPointsBitForBi
     EXPECT_GT(dropped, 2 * backward * 99 / 100);
 }
 
+TEST(TurningPoints, AimingTurnsAreTheScreenedOnesThatTurnForwardBitForBit)
+{
+    // screenedAimingTurns() decides whether the new arc's angle lies in (0, pi) without its
+    // atan2 wherever that is clear: it must keep exactly the screened turning points whose
+    // angle does, each the same bit for bit but for the angle (NaN). Points diametrically
+    // opposite a point of the arc, nudged along its heading by 0 to 1e-6 R either way, put the
+    // angle within round-off of pi, where the decision falls back on the atan2.
+    RandomGeometry random(47);
+    constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+    int kept = 0, nearHalfTurn = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+        Arc arc = random.arc(2.0 * kPi);
+        if (i % 2 == 0)
+            arc.angle = kPi * (1.0 - 1e-9);  // a leg through a waypoint
+        Eigen::Vector3d point = arc.center + random.point(2.5 * arc.radius);
+        if (i % 3 == 0)
+        {
+            const double s = random.uniform(0.0, arc.angle);
+            const Eigen::Vector3d heading = arc.headingAt(s);
+            const Eigen::Vector3d across = heading.cross(random.point(1.0)).normalized();
+            const double nudges[] = {0.0, 1e-17, -1e-17, 1e-13, -1e-13, 1e-9, -1e-9, 1e-6, -1e-6};
+            point = arc.pointAt(s) + 2.0 * arc.radius * across + nudges[i % 9] * arc.radius * heading;
+        }
+        const double endCos = i % 4 < 2 ? std::cos(arc.angle) : kUnknown;
+        const double endSin = i % 4 < 2 ? std::sin(arc.angle) : kUnknown;
+        const TurningPoints aiming = detail::screenedAimingTurns(arc, point, endCos, endSin);
+        std::size_t k = 0;
+        for (const TurningPoint &tp : detail::screenedTurningPointsWithoutSpin(arc, point, endCos, endSin))
+        {
+            nearHalfTurn += std::abs(tp.next.angle - kPi) < 1e-6;
+            if (!(tp.next.angle > 0.0 && tp.next.angle < kPi))
+                continue;
+            ASSERT_LT(k, aiming.count) << "case " << i << ": a forward turn left out, s " << tp.s;
+            TurningPoint got = aiming.points[k++];
+            EXPECT_TRUE(std::isnan(got.next.angle)) << "case " << i;
+            got.next.angle = tp.next.angle;
+            EXPECT_EQ(std::memcmp(&got, &tp, sizeof(TurningPoint)), 0) << "case " << i << ", s " << tp.s;
+            ++kept;
+        }
+        EXPECT_EQ(k, aiming.count) << "case " << i << ": a turn that is not forward kept";
+    }
+    EXPECT_GT(kept, 3000);
+    EXPECT_GT(nearHalfTurn, 500);  // the cases at the edge were reached
+}
+
 TEST(TurningPoints, PossibleTurnsRuleOutOnlyPointsTheScreenFindsNothingFor)
 {
     // markPossibleTurns() may mark a point impossible only where the screened closed form finds

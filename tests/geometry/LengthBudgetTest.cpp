@@ -1,0 +1,158 @@
+// LengthBudget (geometry/LengthBudget.h), the cut on the legs through waypoints: it never rules
+// out a point that a path of curvature at most 1/R reaches within the budget (random paths of the
+// test's own kinematics from a start, CS paths and turning-point arcs from a channel), it is
+// tight on the extremal path (the full curvature, then straight), and it rules out real shares of
+// points beyond the budget; a negative or NaN budget reaches nothing.
+#include "needleplan/geometry/Arc.h"
+#include "needleplan/geometry/CsPath.h"
+#include "needleplan/geometry/LengthBudget.h"
+#include "needleplan/geometry/TipFrame.h"
+#include "needleplan/geometry/TurningPoint.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace needleplan;
+
+namespace
+{
+    const double kPiT = std::acos(-1.0);
+
+    Eigen::Vector3d randomUnit(std::mt19937_64 &rng)
+    {
+        std::normal_distribution<double> gauss;
+        return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    }
+
+    /** Every step of a random path of curvature at most 1/R from \e start along \e heading:
+        spins to random bending planes, pieces of random curvature in [0, 1/R] (straight ones
+        too), by the test's own Euler steps of the heading; visit(position, length). */
+    template <typename Visit>
+    void walkRandomPath(std::mt19937_64 &rng, const Eigen::Vector3d &start, Eigen::Vector3d heading, double radius,
+                        Visit visit)
+    {
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        Eigen::Vector3d position = start;
+        double length = 0.0;
+        const double step = 1e-3 * radius;
+        for (int piece = 0; piece < 5; ++piece)
+        {
+            Eigen::Vector3d bend = heading.cross(randomUnit(rng)).normalized();
+            const double curvature = unit(rng) < 0.2 ? 0.0 : (unit(rng) < 0.5 ? 1.0 : unit(rng)) / radius;
+            const int steps = int(unit(rng) * 1200.0);
+            for (int k = 0; k < steps; ++k)
+            {
+                const Eigen::AngleAxisd turn(curvature * step, heading.cross(bend).normalized());
+                const Eigen::Vector3d next = (turn * heading).normalized();
+                position += 0.5 * step * (heading + next);  // the chord of the step, shorter than it
+                bend = (turn * bend).normalized();
+                heading = next;
+                length += step;
+                visit(position, length);
+            }
+        }
+    }
+
+    Arc randomArc(std::mt19937_64 &rng, double radius)
+    {
+        std::uniform_real_distribution<double> angle(0.01, 2.0 * kPiT - 0.01);
+        const Eigen::Vector3d heading = randomUnit(rng);
+        const Eigen::Vector3d bevel = heading.cross(randomUnit(rng)).normalized();
+        return Arc::fromTip(TipFrame(Eigen::Vector3d::Random(), heading, bevel), radius, angle(rng));
+    }
+}  // namespace
+
+TEST(LengthBudget, NoPathOfBoundedCurvatureEndsWhereItRulesOut)
+{
+    std::mt19937_64 rng(20261224);
+    const double radius = 1.5;
+    int ruledOut = 0, points = 0;
+    for (int path = 0; path < 60; ++path)
+    {
+        const Eigen::Vector3d start = Eigen::Vector3d::Random();
+        const Eigen::Vector3d heading = randomUnit(rng);
+        walkRandomPath(rng, start, heading, radius, [&](const Eigen::Vector3d &position, double length) {
+            ASSERT_TRUE(LengthBudget(length, radius).mayReach(start, heading, position)) << path << " " << length;
+            ++points;
+            ruledOut += !LengthBudget(0.7 * length, radius).mayReach(start, heading, position);
+        });
+    }
+    EXPECT_GT(ruledOut, points / 4);  // the test can fail: a budget short of the path rules points out
+}
+
+TEST(LengthBudget, IsTightOnTheFullCurvatureThenStraight)
+{
+    // The path that leaves its heading line fastest: the full curvature up to a quarter turn,
+    // then straight. Its end is reached with its own length, and with one part in a million
+    // less the offset alone rules it out (the chord is shorter than the budget).
+    const double radius = 2.0;
+    const Eigen::Vector3d start(0.3, -0.2, 0.1), heading = Eigen::Vector3d::UnitZ(), bend = Eigen::Vector3d::UnitX();
+    for (double length : {0.01, 0.5, 1.0, 3.0, 0.5 * kPiT * radius, 4.0, 9.0})
+    {
+        const double angle = std::min(length / radius, 0.5 * kPiT);
+        const Eigen::Vector3d bent = heading * std::cos(angle) + bend * std::sin(angle);
+        const Eigen::Vector3d end = start + radius * (std::sin(angle) * heading + (1.0 - std::cos(angle)) * bend) +
+                                    (length - angle * radius) * bent;
+        EXPECT_TRUE(LengthBudget(length, radius).mayReach(start, heading, end)) << length;
+        EXPECT_FALSE(LengthBudget(length * (1.0 - 1e-6), radius).mayReach(start, heading, end)) << length;
+        EXPECT_LT((end - start).norm(), length * (1.0 - 1e-6)) << length;
+    }
+}
+
+TEST(LengthBudget, FromAChannelItRulesOutNoPointAnInsertionReaches)
+{
+    // Every insertion that leaves the channel along its heading: the turning-point arcs of the
+    // closed form and the shortest CS path from points all along the channel.
+    std::mt19937_64 rng(12);
+    const double radius = 1.5;
+    int checked = 0, turningPoints = 0, ruledOut = 0, trials = 0;
+    for (int trial = 0; trial < 400; ++trial)
+    {
+        const Arc channel = randomArc(rng, radius);
+        const Eigen::Vector3d p = channel.center + 1.5 * radius * Eigen::Vector3d::Random();
+        double least = std::numeric_limits<double>::infinity();
+        for (int k = 0; k <= 200; ++k)
+        {
+            const double length = shortestCsLength(channel.frameAt(channel.angle * k / 200), p, radius);
+            if (!std::isfinite(length))
+                continue;
+            ++checked;
+            least = std::min(least, length);
+            ASSERT_TRUE(LengthBudget(length, radius).mayReachFrom(channel, p)) << trial << " " << k;
+        }
+        for (const TurningPoint &tp : findTurningPoints(channel, p))
+        {
+            ++turningPoints;
+            least = std::min(least, tp.next.length());
+            ASSERT_TRUE(LengthBudget(tp.next.length(), radius).mayReachFrom(channel, p)) << trial;
+        }
+        if (std::isfinite(least))
+        {
+            ++trials;
+            ruledOut += !LengthBudget(0.25 * least, radius).mayReachFrom(channel, p);
+        }
+    }
+    EXPECT_GT(checked, 10000);
+    EXPECT_GT(turningPoints, 100);
+    EXPECT_GT(ruledOut, trials / 4);
+}
+
+TEST(LengthBudget, ANegativeOrNaNBudgetReachesNothingAndZeroOnlyTheStart)
+{
+    const Eigen::Vector3d start(1.0, 2.0, 3.0), heading = Eigen::Vector3d::UnitY();
+    const Arc channel = Arc::fromTip(TipFrame(start, heading, Eigen::Vector3d::UnitX()), 1.5, 1.0);
+    for (double budget : {-1e-12, -1.0, std::numeric_limits<double>::quiet_NaN()})
+    {
+        EXPECT_FALSE(LengthBudget(budget, 1.5).mayReach(start, heading, start)) << budget;
+        EXPECT_FALSE(LengthBudget(budget, 1.5).mayReachFrom(channel, start)) << budget;
+    }
+    EXPECT_TRUE(LengthBudget(0.0, 1.5).mayReach(start, heading, start));
+    EXPECT_TRUE(LengthBudget(0.0, 1.5).mayReachFrom(channel, channel.pointAt(0.4)));
+    EXPECT_FALSE(LengthBudget(0.0, 1.5).mayReach(start, heading, start + 1e-6 * heading));
+    const double infinite = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE(LengthBudget(infinite, 1.5).mayReach(start, heading, start + 1e6 * Eigen::Vector3d::UnitZ()));
+}
