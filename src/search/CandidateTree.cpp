@@ -185,6 +185,23 @@ namespace needleplan::detail
             kept[k] = add(keptNodes[k], keptEnds[k]);
     }
 
+    int CandidateTree::appendCopy(std::size_t from, std::size_t to)
+    {
+        const int offset = int(nodes.size() - from);
+        auto moved = [from, offset](int link) { return link >= int(from) ? link + offset : link; };
+        for (std::size_t n = from; n < to; ++n)
+        {
+            Node copy = nodes[n];  // a copy: add() may move the nodes
+            copy.parent = moved(copy.parent);
+            copy.branchFrom = moved(copy.branchFrom);
+            if (n < ends.size())
+                add(copy, ends[n]);
+            else
+                add(copy);
+        }
+        return offset;
+    }
+
     std::vector<int> CandidateTree::orderOf(int node) const
     {
         std::vector<int> order;
@@ -252,6 +269,13 @@ namespace needleplan::detail
     void ChainGrowth::addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
                                const std::vector<double> &rotations, std::vector<int> &added) const
     {
+        addFamilyRoots(tree, port, first, second, rotations, added);
+        addAimedRoots(tree, port, first, added);
+    }
+
+    void ChainGrowth::addFamilyRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
+                                     const std::vector<double> &rotations, std::vector<int> &added) const
+    {
         if (bounded() || settings_.entryHeading)
             addStraightRoot(tree, port, first, second, added);
         if (settings_.entryHeading)
@@ -274,7 +298,12 @@ namespace needleplan::detail
                 root.rotation = alpha;
                 added.push_back(tree.add(root));
             }
-        if (settings_.maxIntermediateTurns == 0)
+    }
+
+    void ChainGrowth::addAimedRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first,
+                                    std::vector<int> &added) const
+    {
+        if (settings_.entryHeading || settings_.maxIntermediateTurns == 0)
             return;
         // Paths with intermediate turns start with an arc from the port aimed at a waypoint.
         for (const Eigen::Vector3d &waypoint : settings_.waypoints)
@@ -405,25 +434,27 @@ namespace needleplan::detail
     void ChainGrowth::addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
                               double ceiling, std::vector<int> &added) const
     {
+        if (turnsLeft > 0 && legProvablyAbove(tree, node, legs.back().arc, target, ceiling))
+            return;
         const Arc last = legs.back().arc;  // a copy: legs grows below
-        for (const TurningPoint &tp : turningPointsWithoutSpin(last, targets_[std::size_t(target)]))
+        // A leg is half a circle: the screen rules out the roots on its far half.
+        constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+        for (const TurningPoint &tp :
+             screenedTurningPointsWithoutSpin(last, targets_[std::size_t(target)], kUnknown, kUnknown))
             if (isUsableTurn(tp) && !(pathCost(tree, node, legs, tp) > ceiling))
                 commitLegs(tree, node, legs, tp, target, added);
         if (turnsLeft == 0)
             return;
-        // A leg is half a circle: the screen rules out the roots on its far half.
-        constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
         for (const Eigen::Vector3d &waypoint : settings_.waypoints)
-            for (const TurningPoint &tp : screenedTurningPointsWithoutSpin(last, waypoint, kUnknown, kUnknown))
+            for (const TurningPoint &tp : screenedAimingTurns(last, waypoint, kUnknown, kUnknown))
             {
-                if (!isUsableTurn(tp))
+                if (!isUsableAim(tp))
                     continue;
                 legs.back().end = tp.s;
                 Leg next;
                 next.arc = extendedLeg(tp.next);
                 next.turnParam = tp.s;
-                // As in addLegsFromChannel(): the last leg's bound would cost more than it saves.
-                if (turnsLeft > 1 && legProvablyAbove(tree, node, next.arc, target, ceiling))
+                if (!mayReachWithin(legBudget(tree, node, legs, ceiling), next.arc, target))
                     continue;
                 legs.push_back(next);
                 addLegs(tree, node, legs, target, turnsLeft - 1, ceiling, added);
@@ -443,8 +474,13 @@ namespace needleplan::detail
 
     bool ChainGrowth::isUsableTurn(const TurningPoint &tp) const
     {
+        return isUsableAim(tp) && allowedForwardAngle(tp.next);
+    }
+
+    bool ChainGrowth::isUsableAim(const TurningPoint &tp) const
+    {
         // A turn right at the leg's start would be two spins in one place: no intermediate turn.
-        return tp.residual <= limit::kTurningPointResidual * radius_ && tp.s > kMinLegAngle && allowedForwardAngle(tp.next);
+        return tp.residual <= limit::kTurningPointResidual * radius_ && tp.s > kMinLegAngle;
     }
 
     void ChainGrowth::commitLegs(CandidateTree &tree, int node, const std::vector<Leg> &legs, const TurningPoint &last,
@@ -637,6 +673,7 @@ namespace needleplan::detail
     {
         const unsigned turnsLeft = settings_.maxIntermediateTurns - 1;
         std::vector<Leg> legs;
+        const LengthBudget budget = legBudget(tree, node, legs, ceiling);
         for (const TurningPoint &tp : waypointTurns(reachable))
         {
             Leg leg;
@@ -644,9 +681,7 @@ namespace needleplan::detail
             leg.branchFrom = on;
             leg.turnParam = tp.s;
             leg.spinsBack = spinsBack;
-            // With no turn left, a leg costs one closed-form root finding, less than its bound
-            // (leastPathLength) would: its paths above the ceiling are dropped by their cost.
-            if (turnsLeft > 0 && legProvablyAbove(tree, node, leg.arc, target, ceiling))
+            if (!mayReachWithin(budget, leg.arc, target))
                 continue;
             legs.assign(1, leg);
             addLegs(tree, node, legs, target, turnsLeft, ceiling, added);
@@ -673,9 +708,8 @@ namespace needleplan::detail
         {
             if (possibleTurns_[w] == 0)
                 continue;
-            for (const TurningPoint &tp :
-                 screenedTurningPointsWithoutSpin(reachable, settings_.waypoints[w], endCos, endSin))
-                if (!(tp.residual > limit::kTurningPointResidual * radius_) && allowedForwardAngle(tp.next))
+            for (const TurningPoint &tp : screenedAimingTurns(reachable, settings_.waypoints[w], endCos, endSin))
+                if (!(tp.residual > limit::kTurningPointResidual * radius_))
                     scan.turns.push_back(tp);
         }
         return scan.turns;
@@ -688,9 +722,28 @@ namespace needleplan::detail
         // the targets after this one add at least nothing.
         if (!settings_.curvatureBounds || !(ceiling < kNoCeiling))
             return false;
-        const double reach = leastPathLength(leg, targets_[std::size_t(target)], radius_);
+        // The length budget's test needs no trigonometry and makes four in five of these cuts.
+        const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        if (!legBudget(tree, node, {}, ceiling).mayReachFrom(leg, point))
+            return true;
         const double cost = node >= 0 ? tree[node].cost : 0.0;
-        return cost + reach * (1.0 - limit::kBoundSlack) > ceiling;
+        return cost + leastPathLength(leg, point, radius_) * (1.0 - limit::kBoundSlack) > ceiling;
+    }
+
+    LengthBudget ChainGrowth::legBudget(const CandidateTree &tree, int node, const std::vector<Leg> &legs,
+                                        double ceiling) const
+    {
+        if (!settings_.curvatureBounds)
+            return LengthBudget(kNoCeiling, radius_);
+        double cost = node >= 0 ? tree[node].cost : 0.0;
+        for (const Leg &leg : legs)
+            cost += leg.arc.radius * leg.end;
+        return LengthBudget((ceiling - cost) / (1.0 - limit::kBoundSlack), radius_);
+    }
+
+    bool ChainGrowth::mayReachWithin(const LengthBudget &budget, const Arc &leg, int target) const
+    {
+        return budget.mayReach(leg.start(), leg.e2, targets_[std::size_t(target)]);  // e2: the heading at the start
     }
 
     bool ChainGrowth::provablyAbove(const CandidateTree &tree, int node, double ceiling) const

@@ -6,6 +6,7 @@
 
 #include "needleplan/geometry/CsPath.h"
 #include "needleplan/geometry/FirstArcFamily.h"
+#include "needleplan/geometry/LengthBudget.h"
 #include "needleplan/geometry/Shapes.h"
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/plan/InsertionChain.h"
@@ -82,6 +83,10 @@ namespace needleplan::detail
         /** Keeps, of the nodes from \e from on, only \e kept (nothing may refer to the others),
             renumbered in that order from \e from; \e kept is set to their new numbers. */
         void keepOnly(std::size_t from, std::vector<int> &kept);
+        /** Appends a copy of nodes [\e from, \e to), whose links point below \e from or within
+            that range, with the links within it moved along to the copies; returns how far the
+            copies lie from the originals. */
+        int appendCopy(std::size_t from, std::size_t to);
         const Node &operator[](int n) const
         {
             return nodes[std::size_t(n)];
@@ -127,6 +132,14 @@ namespace needleplan::detail
             appends their nodes to \e added. */
         void addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
                       const std::vector<double> &rotations, std::vector<int> &added) const;
+        /** addRoots()' first part: the roots of its family of first arcs (and the straight
+            root of bounded curvature or a template's heading). */
+        void addFamilyRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
+                            const std::vector<double> &rotations, std::vector<int> &added) const;
+        /** addRoots()' second part, which does not depend on \e second: with intermediate turns,
+            the first insertions to target \e first through waypoints. */
+        void addAimedRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first,
+                           std::vector<int> &added) const;
         /** Adds to \e tree every arc from the chain ending at \e node to \e target and appends
             their nodes to \e added, in the order of the arcs retracted to, then increasing s.
             Paths through waypoints that provably cost more than \e ceiling are left out. */
@@ -275,9 +288,14 @@ namespace needleplan::detail
         /** The validator's answer on a node's arc and straight piece. */
         bool isInsertionValid(const CandidateTree::Node &node) const;
         bool isAllowedFirstArc(const Arc &arc) const;
+        /** A turn an intermediate turn may take towards a target: isUsableAim() and a forward angle. */
         bool isUsableTurn(const TurningPoint &tp) const;
+        /** A turn towards a waypoint (screenedAimingTurns()) an intermediate turn may take: within
+            the residual, and not at the leg's very start. */
+        bool isUsableAim(const TurningPoint &tp) const;
         /** The turns from \e reachable towards each waypoint in turn (findTurningPoints' within
-            the residual and the forward-angle limit), as the paths through waypoints try them. */
+            the residual and the forward-angle limit; their next.angle NaN, screenedAimingTurns()),
+            as the paths through waypoints try them. */
         const std::vector<TurningPoint> &waypointTurns(const Arc &reachable) const;
         /** Paths to \e target that leave the channel at \e reachable towards a waypoint. */
         void addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable, unsigned spinsBack,
@@ -288,6 +306,15 @@ namespace needleplan::detail
         /** True if every path that runs along \e leg after the chain ending at \e node and then
             on to \e target provably costs more than \e ceiling. */
         bool legProvablyAbove(const CandidateTree &tree, int node, const Arc &leg, int target, double ceiling) const;
+        /** The length a path may still take after the chain ending at \e node and \e legs (cut at
+            their turns) without costing more than \e ceiling, shaved to round-off (unlimited
+            without SearchSettings::curvatureBounds). */
+        LengthBudget legBudget(const CandidateTree &tree, int node, const std::vector<Leg> &legs, double ceiling) const;
+        /** False if no path that runs along \e leg from its start and on to \e target fits in
+            \e budget: the cut on a leg before its closed-form turning points are found. It takes
+            a few multiplications and cuts about three in four of the legs from the channel, where
+            leastPathLength() would cost more than the root finding it saves. */
+        bool mayReachWithin(const LengthBudget &budget, const Arc &leg, int target) const;
         /** The damage of the chain ending at \e node followed by \e legs, cut at their turns, and
             the arc from the last one at \e last: the cost commitLegs() gives the new child. */
         static double pathCost(const CandidateTree &tree, int node, const std::vector<Leg> &legs,

@@ -26,15 +26,40 @@ namespace needleplan::detail
             return pairs;
         }
 
-        /** Adds the roots of every pair and records the second target each one fixes. */
+        /** Adds the roots of every pair and records the second target each one fixes. The roots
+            through waypoints do not depend on the second target: built once per first target,
+            they are copied for its other pairs, the same nodes in the same places. */
         std::vector<int> addAllRoots(const ChainGrowth &growth, CandidateTree &tree, const Eigen::Vector3d &port,
                                      const std::vector<double> &rotations, const std::vector<int> *order,
                                      std::vector<int> &rootSecond)
         {
+            struct AimedRoots
+            {
+                bool built{false};
+                std::size_t from{0}, to{0};  // their nodes
+                std::vector<int> roots;
+            };
+            std::vector<AimedRoots> aimed(growth.targets().size());
             std::vector<int> roots;
             for (const auto &[first, second] : firstPairs(growth.targets().size(), order))
             {
-                growth.addRoots(tree, port, first, second, rotations, roots);
+                growth.addFamilyRoots(tree, port, first, second, rotations, roots);
+                AimedRoots &built = aimed[std::size_t(first)];
+                if (built.built)
+                {
+                    const int offset = tree.appendCopy(built.from, built.to);
+                    for (int root : built.roots)
+                        roots.push_back(root + offset);
+                }
+                else
+                {
+                    built.built = true;
+                    built.from = tree.nodes.size();
+                    const std::size_t count = roots.size();
+                    growth.addAimedRoots(tree, port, first, roots);
+                    built.to = tree.nodes.size();
+                    built.roots.assign(roots.begin() + std::ptrdiff_t(count), roots.end());
+                }
                 rootSecond.resize(tree.nodes.size(), second);
             }
             return roots;

@@ -3,6 +3,9 @@
 // arcs; and the searches that cut by them (branch and bound and the exhaustive search, with
 // intermediate turns, with and without obstacles) give bit for bit the same chains and maps with
 // SearchSettings::curvatureBounds off. Every plan compared also replays independently.
+#include "CandidateTree.h"
+
+#include "needleplan/geometry/Angles.h"
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/plan/ProblemWriter.h"
 #include "needleplan/plan/RandomProblem.h"
@@ -14,6 +17,8 @@
 #include "support/PlanChecks.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 using namespace needleplan;
 
@@ -66,6 +71,22 @@ namespace
         EXPECT_EQ(a.maps.minimum, b.maps.minimum);
     }
 
+    /** Every field of the nodes from \e from on that a search reads, in order. */
+    std::vector<double> nodesFrom(const detail::CandidateTree &tree, std::size_t from)
+    {
+        std::vector<double> fields;
+        for (std::size_t n = from; n < tree.nodes.size(); ++n)
+        {
+            const detail::CandidateTree::Node &node = tree.nodes[n];
+            const Arc &arc = node.arc;
+            fields.insert(fields.end(), {arc.center.x(), arc.center.y(), arc.center.z(), arc.e1.x(), arc.e1.y(),
+                                         arc.e1.z(), arc.e2.x(), arc.e2.y(), arc.e2.z(), arc.angle, node.cost,
+                                         node.turnParam, double(node.target), double(node.parent),
+                                         double(node.branchFrom), double(node.spins)});
+        }
+        return fields;
+    }
+
     /** The damage inserted after arc \e k of \e chain. */
     double damageAfter(const InsertionChain &chain, std::size_t k)
     {
@@ -112,10 +133,11 @@ TEST(CurvatureBounds, AreValidAlongTheBestChainsAndNeverBelowTheSteinerBound)
 
 TEST(CurvatureBounds, CutNothingThatWinsWithIntermediateTurnsAndObstacles)
 {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
     {
-        Problem problem = seeded(3, seed == 1 ? 0 : 3, 700 + seed, 2, 12);
-        problem.intermediateTurns = 1;
+        // Seed 4 takes two turns a target: legs from legs.
+        Problem problem = seeded(3, seed == 1 ? 0 : 3, 700 + seed, 2, seed == 4 ? 4 : 12);
+        problem.intermediateTurns = seed == 4 ? 2 : 1;
         problem.intermediateGrid = 3;
         problem.intermediateRotations = 6;
         problem.treeOfArcs = seed == 2;
@@ -130,6 +152,79 @@ TEST(CurvatureBounds, CutNothingThatWinsWithIntermediateTurnsAndObstacles)
                 EXPECT_EQ(on.maps.minimum, search(problem, validator, mode, true, 1).maps.minimum);
         }
     }
+}
+
+TEST(CurvatureBounds, TheCutsOnPathsThroughWaypointsDropOnlyWhatCostsMoreThanTheCeiling)
+{
+    // addChildren() drops a path through waypoints that costs more than its ceiling; the cuts
+    // (the legs' length budget, leastPathLength) may only leave out, before their turning points
+    // are found, paths that would be dropped so. So with the cuts on and off the same children
+    // come out, node for node, here at ceilings set to the very cost of a child (which is kept),
+    // from roots and from their children, with one and two turns a target.
+    std::size_t compared = 0, atCeiling = 0, throughWaypoints = 0;
+    for (const unsigned turns : {1u, 2u})
+    {
+        Problem problem = seeded(3, 3, 800 + turns, 2, turns == 1 ? 8 : 3);
+        problem.intermediateTurns = turns;
+        problem.intermediateGrid = 3;
+        problem.intermediateRotations = turns == 1 ? 6 : 3;
+        const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+        SearchSettings on = settingsFor(problem, 1);
+        SearchSettings off = on;
+        off.curvatureBounds = false;
+        const detail::ChainGrowth cut(problem.radius, problem.targets, &validator, on);
+        const detail::ChainGrowth uncut(problem.radius, problem.targets, &validator, off);
+        std::vector<double> rotations;
+        for (unsigned k = 0; k < on.rotationSamples; ++k)
+            rotations.push_back(rotationSample(k, on.rotationSamples));
+        auto compareAt = [&](detail::CandidateTree &tree, int node, int target) {
+            const std::size_t mark = tree.nodes.size();
+            std::vector<int> all;
+            uncut.addChildren(tree, node, target, all);
+            std::vector<double> costs;
+            for (int child : all)
+                costs.push_back(tree[child].cost);
+            tree.truncate(mark);
+            std::sort(costs.begin(), costs.end());
+            for (const double fraction : {0.0, 0.3, 0.6})
+            {
+                if (costs.empty())
+                    break;
+                const double ceiling = costs[std::size_t(fraction * double(costs.size() - 1))];
+                std::vector<int> expected, got;
+                uncut.addChildren(tree, node, target, expected, ceiling);
+                const std::vector<double> uncutNodes = nodesFrom(tree, mark);
+                for (int child : expected)
+                {
+                    atCeiling += tree[child].cost == ceiling ? 1 : 0;
+                    throughWaypoints += tree[tree[child].parent].target < 0 ? 1 : 0;
+                }
+                tree.truncate(mark);
+                cut.addChildren(tree, node, target, got, ceiling);
+                EXPECT_EQ(nodesFrom(tree, mark), uncutNodes) << "turns " << turns << ", ceiling " << ceiling;
+                EXPECT_EQ(got, expected);
+                tree.truncate(mark);
+                ++compared;
+            }
+        };
+        for (std::size_t p = 0; p < problem.ports.size(); p += 3)
+        {
+            detail::CandidateTree tree;
+            std::vector<int> roots;
+            uncut.addRoots(tree, problem.ports.port(p), 0, 1, rotations, roots);
+            for (std::size_t k = 0; k < roots.size(); k += turns == 1 ? 7 : 23)
+            {
+                compareAt(tree, roots[k], 1);
+                std::vector<int> children;
+                uncut.addChildren(tree, roots[k], 1, children);
+                for (std::size_t c = 0; c < children.size(); c += 5)
+                    compareAt(tree, children[c], 2);
+            }
+        }
+    }
+    EXPECT_GT(compared, 100u);
+    EXPECT_GT(atCeiling, 50u);         // children right at the ceiling, kept
+    EXPECT_GT(throughWaypoints, 100u);  // and paths through waypoints among them
 }
 
 TEST(CurvatureBounds, ThePlansOfIntermediateTurnsReplay)

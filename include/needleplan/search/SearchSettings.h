@@ -91,8 +91,9 @@ namespace needleplan
         /** \brief Reject turning-point searches the reachability tori rule out (never changes a result). */
         bool reachabilityFilter{defaults::kReachabilityFilter};
         /** \brief Cut branches by the curvature-aware bounds (curvatureAwareDamageBound,
-            leastPathLength): in branch and bound, and through waypoints against the best so far
-            or the pattern's best. It never changes a result; off only to measure what it saves. */
+            leastPathLength, LengthBudget): in branch and bound, and through waypoints against the
+            best so far or the pattern's best. It never changes a result; off only to measure what
+            it saves. */
         bool curvatureBounds{true};
         /** \brief Enumerate the chains with the streamlined kernels: the sines and cosines of
             the rotations and of each turning point computed once, turning points ruled out
