@@ -26,12 +26,20 @@ namespace needleplan::detail
             return pairs;
         }
 
-        /** Adds the roots of every pair and records the second target each one fixes. The roots
-            through waypoints do not depend on the second target: built once per first target,
-            they are copied for its other pairs, the same nodes in the same places. */
-        std::vector<int> addAllRoots(const ChainGrowth &growth, CandidateTree &tree, const Eigen::Vector3d &port,
-                                     const std::vector<double> &rotations, const std::vector<int> *order,
-                                     std::vector<int> &rootSecond)
+        /** The roots of every (first, second) target pair, in firstPairs' order, each with the
+            second target its rotation convention fixes (the one it grows towards first). */
+        struct Roots
+        {
+            std::vector<int> nodes;
+            std::vector<int> seconds;
+        };
+
+        /** Adds the roots of every pair. The roots through waypoints do not depend on the second
+            target: built once per first target, they are listed again for its other pairs, with
+            \e shareAimed as the same nodes, else as copies, the same nodes in the same places as
+            if each pair had built its own. */
+        Roots addAllRoots(const ChainGrowth &growth, CandidateTree &tree, const Eigen::Vector3d &port,
+                          const std::vector<double> &rotations, const std::vector<int> *order, bool shareAimed)
         {
             struct AimedRoots
             {
@@ -40,40 +48,41 @@ namespace needleplan::detail
                 std::vector<int> roots;
             };
             std::vector<AimedRoots> aimed(growth.targets().size());
-            std::vector<int> roots;
+            Roots roots;
             for (const auto &[first, second] : firstPairs(growth.targets().size(), order))
             {
-                growth.addFamilyRoots(tree, port, first, second, rotations, roots);
+                growth.addFamilyRoots(tree, port, first, second, rotations, roots.nodes);
                 AimedRoots &built = aimed[std::size_t(first)];
-                if (built.built)
-                {
-                    const int offset = tree.appendCopy(built.from, built.to);
-                    for (int root : built.roots)
-                        roots.push_back(root + offset);
-                }
-                else
+                if (!built.built)
                 {
                     built.built = true;
                     built.from = tree.nodes.size();
-                    const std::size_t count = roots.size();
-                    growth.addAimedRoots(tree, port, first, roots);
+                    const std::size_t count = roots.nodes.size();
+                    growth.addAimedRoots(tree, port, first, roots.nodes);
                     built.to = tree.nodes.size();
-                    built.roots.assign(roots.begin() + std::ptrdiff_t(count), roots.end());
+                    built.roots.assign(roots.nodes.begin() + std::ptrdiff_t(count), roots.nodes.end());
                 }
-                rootSecond.resize(tree.nodes.size(), second);
+                else
+                {
+                    const int offset = shareAimed ? 0 : tree.appendCopy(built.from, built.to);
+                    for (int root : built.roots)
+                        roots.nodes.push_back(root + offset);
+                }
+                roots.seconds.resize(roots.nodes.size(), second);
             }
             return roots;
         }
 
-        /** The targets a chain ending at \e node may reach next: the one its root's rotation
-            convention fixed at depth 0, the next of a fixed order, or any not reached yet. */
+        /** The targets a chain ending at \e node may reach next: \e rootSecond, the one its
+            root's rotation convention fixed, at depth 0, the next of a fixed order, or any not
+            reached yet. */
         std::vector<int> nextTargetsOf(const CandidateTree &tree, int node, std::size_t depth, std::size_t n,
-                                       const std::vector<int> *order, const std::vector<int> &rootSecond)
+                                       const std::vector<int> *order, int rootSecond)
         {
             if (order != nullptr)
                 return {(*order)[depth + 1]};
             if (depth == 0)
-                return {rootSecond[std::size_t(node)]};
+                return {rootSecond};
             const unsigned reached = tree.reachedMask(node);
             std::vector<int> next;
             for (int t = 0; t < int(n); ++t)
@@ -115,6 +124,29 @@ namespace needleplan::detail
                                                         const std::vector<int> &nodes)
         {
             std::vector<std::pair<double, int>> ranked = keyed(growth, tree, nodes);
+            std::stable_sort(ranked.begin(), ranked.end(),
+                             [](const auto &a, const auto &b) { return a.first < b.first; });
+            return ranked;
+        }
+
+        /** The roots' places in \e roots with their keys, in increasing key (ties keep the order
+            given); a node listed for several pairs is keyed once. */
+        std::vector<std::pair<double, std::size_t>> rankedRoots(const ChainGrowth &growth, const CandidateTree &tree,
+                                                                const Roots &roots)
+        {
+            std::vector<double> keys(tree.nodes.size(), std::numeric_limits<double>::quiet_NaN());
+            std::vector<std::pair<double, std::size_t>> ranked;
+            ranked.reserve(roots.nodes.size());
+            for (std::size_t i = 0; i < roots.nodes.size(); ++i)
+            {
+                const int node = roots.nodes[i];
+                if (!growth.withinSpinLimit(tree, node))
+                    continue;
+                double &key = keys[std::size_t(node)];
+                if (key != key)
+                    key = keyOf(growth, tree, node);
+                ranked.emplace_back(key, i);
+            }
             std::stable_sort(ranked.begin(), ranked.end(),
                              [](const auto &a, const auto &b) { return a.first < b.first; });
             return ranked;
@@ -210,13 +242,13 @@ namespace needleplan::detail
     {
         order_ = order;
         tree_ = CandidateTree();
-        rootSecond_.clear();
         expanded_ = 0;
         startFromIncumbent();
-        const std::vector<int> roots = addAllRoots(growth_, tree_, port_, rotations_, order_, rootSecond_);
+        const Roots roots = addAllRoots(growth_, tree_, port_, rotations_, order_, true);
         const bool single = growth_.targets().size() == 1;
-        for (const auto &[key, root] : rankedByKey(growth_, tree_, roots))
+        for (const auto &[key, place] : rankedRoots(growth_, tree_, roots))
         {
+            const int root = roots.nodes[place];
             if (exhausted())
                 break;
             // Roots come in increasing key: once one can beat neither the best nor the best
@@ -227,7 +259,7 @@ namespace needleplan::detail
             if (key > last || (key == last && !single))
                 break;
             if (!prunable(root, key))
-                descend(root, 0);
+                descend(root, 0, roots.seconds[place]);
             else if (single)
                 noteTie(root);
         }
@@ -236,7 +268,7 @@ namespace needleplan::detail
         return found_;
     }
 
-    void BranchAndBound::descend(int node, std::size_t depth)
+    void BranchAndBound::descend(int node, std::size_t depth, int rootSecond)
     {
         const std::size_t n = growth_.targets().size();
         if (depth + 1 == n)
@@ -251,7 +283,7 @@ namespace needleplan::detail
         std::vector<int> children;
         // Paths through waypoints are never the pattern's: one that provably costs more than the
         // best so far would be cut by its key anyway, so it need not be built.
-        for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond_))
+        for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond))
             addChildrenOf(growth_, tree_, node, target, children, best_);
         for (const auto &[key, child] : rankedByKey(growth_, tree_, children))
         {
@@ -311,8 +343,11 @@ namespace needleplan::detail
         StopPoll stopPoll(stop);
         const std::size_t n = growth.targets().size();
         CandidateTree tree;
-        std::vector<int> rootSecond;
-        std::vector<int> level = addAllRoots(growth, tree, port, rotations, nullptr, rootSecond);
+        const Roots roots = addAllRoots(growth, tree, port, rotations, nullptr, false);
+        std::vector<int> level = roots.nodes;
+        std::vector<int> rootSecond(tree.nodes.size(), -1);  // by node: the roots are nodes of their own
+        for (std::size_t i = 0; i < roots.nodes.size(); ++i)
+            rootSecond[std::size_t(roots.nodes[i])] = roots.seconds[i];
         std::size_t levelStart = 0;  // the level's nodes are the tree's from here on
         for (std::size_t depth = 0;; ++depth)
         {
@@ -368,7 +403,8 @@ namespace needleplan::detail
             {
                 if (stopPoll())
                     return std::nullopt;
-                for (int target : nextTargetsOf(tree, node, depth, n, nullptr, rootSecond))
+                const int second = depth == 0 ? rootSecond[std::size_t(node)] : -1;
+                for (int target : nextTargetsOf(tree, node, depth, n, nullptr, second))
                     addChildrenOf(growth, tree, node, target, level);
             }
         }

@@ -67,7 +67,8 @@ namespace needleplan::detail
         /** Records a tie if the complete chain ending at \e node is valid and as cheap as the best. */
         void noteTie(int node);
         bool blocked(int node) const;
-        void descend(int node, std::size_t depth);
+        /** Grows the chain ending at \e node at \e depth (a root at 0, towards \e rootSecond). */
+        void descend(int node, std::size_t depth, int rootSecond = -1);
         void offerLeaf(int node);
 
         const ChainGrowth &growth_;
@@ -76,7 +77,6 @@ namespace needleplan::detail
         StopPoll stop_;
         std::optional<InsertionChain> incumbent_;
         const std::vector<int> *order_{nullptr};
-        std::vector<int> rootSecond_;  // the second target each root's rotation convention fixed
         CandidateTree tree_;
         double best_{std::numeric_limits<double>::infinity()};
         double bestPattern_{std::numeric_limits<double>::infinity()};
