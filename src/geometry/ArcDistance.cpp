@@ -16,11 +16,12 @@ namespace needleplan::detail
 
     ArcDistance::ArcDistance(const Arc &arc)
       : arc_(&arc)
-      , normal_(arc.normal())
-      , start_(arc.start())
-      , end_(arc.end())
       , cosAngle_(std::cos(arc.angle))
       , sinAngle_(std::sin(arc.angle))
+      , normal_(arc.normal())
+      , start_(arc.start())
+      // Arc::end(), the same expression from the same sine and cosine: the same point.
+      , end_(arc.center + arc.radius * (arc.e1 * cosAngle_ + arc.e2 * sinAngle_))
     {
     }
 

@@ -23,8 +23,8 @@ namespace needleplan::detail
         bool withinArc(double x, double y) const;
 
         const Arc *arc_;
-        Eigen::Vector3d normal_, start_, end_;
         double cosAngle_, sinAngle_;
+        Eigen::Vector3d normal_, start_, end_;
     };
 }  // namespace needleplan::detail
 
