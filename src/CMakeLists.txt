@@ -40,6 +40,7 @@ add_library(needleplan_core
   search/PortSweep.cpp
   search/ContinuousBound.cpp
   search/Refinement.cpp
+  search/NextTargetBound.cpp
   search/RemainingDamageBound.cpp
   search/SearchSettingsFor.cpp
 )

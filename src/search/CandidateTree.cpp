@@ -530,6 +530,7 @@ namespace needleplan::detail
         if (bounded())
             return addBoundedChildren(tree, node, target, added);
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        const std::optional<NextTargetBound> rest = restBound(tree, node, target, ceiling);
         forEachStartArc(tree, node, [&](int on, const Arc &reachable, double, double, unsigned spinsBack) {
             if (!settings_.reachabilityFilter || mayReach(reachable, point))
                 for (const TurningPoint &tp : turningPointsWithoutSpin(reachable, point))
@@ -538,7 +539,8 @@ namespace needleplan::detail
                         added.push_back(tree.add(*child));
             // Every path through a waypoint leaves this arc along its heading.
             if (settings_.maxIntermediateTurns > 0 && !legProvablyAbove(tree, node, reachable, target, ceiling))
-                addLegsFromChannel(tree, node, on, reachable, spinsBack, target, ceiling, added);
+                addLegsFromChannel(tree, node, on, reachable, spinsBack, target, ceiling, rest ? &*rest : nullptr,
+                                   added);
         });
     }
 
@@ -668,12 +670,13 @@ namespace needleplan::detail
     }
 
     void ChainGrowth::addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable,
-                                         unsigned spinsBack, int target, double ceiling,
+                                         unsigned spinsBack, int target, double ceiling, const NextTargetBound *rest,
                                          std::vector<int> &added) const
     {
         const unsigned turnsLeft = settings_.maxIntermediateTurns - 1;
         std::vector<Leg> legs;
         const LengthBudget budget = legBudget(tree, node, legs, ceiling);
+        const double cost = node >= 0 ? tree[node].cost : 0.0;
         for (const TurningPoint &tp : waypointTurns(reachable))
         {
             Leg leg;
@@ -681,7 +684,9 @@ namespace needleplan::detail
             leg.branchFrom = on;
             leg.turnParam = tp.s;
             leg.spinsBack = spinsBack;
-            if (!mayReachWithin(budget, leg.arc, target))
+            // The budget first (a few multiplications), then with the targets after this one.
+            if (!mayReachWithin(budget, leg.arc, target) ||
+                (rest != nullptr && cost + rest->from(leg.arc.start()) * (1.0 - limit::kBoundSlack) > ceiling))
                 continue;
             legs.assign(1, leg);
             addLegs(tree, node, legs, target, turnsLeft, ceiling, added);
@@ -739,6 +744,15 @@ namespace needleplan::detail
         for (const Leg &leg : legs)
             cost += leg.arc.radius * leg.end;
         return LengthBudget((ceiling - cost) / (1.0 - limit::kBoundSlack), radius_);
+    }
+
+    std::optional<NextTargetBound> ChainGrowth::restBound(const CandidateTree &tree, int node, int target,
+                                                         double ceiling) const
+    {
+        const unsigned after = node >= 0 ? allTargets() & ~tree.reachedMask(node) & ~(1u << unsigned(target)) : 0u;
+        if (settings_.maxIntermediateTurns == 0 || !settings_.curvatureBounds || !(ceiling < kNoCeiling) || after == 0)
+            return std::nullopt;
+        return NextTargetBound(startArcs(tree, node), targets_, target, after);
     }
 
     bool ChainGrowth::mayReachWithin(const LengthBudget &budget, const Arc &leg, int target) const

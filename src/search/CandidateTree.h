@@ -11,6 +11,7 @@
 #include "needleplan/geometry/TurningPoint.h"
 #include "needleplan/plan/InsertionChain.h"
 #include "needleplan/search/ArcValidator.h"
+#include "needleplan/search/NextTargetBound.h"
 #include "needleplan/search/SearchSettings.h"
 
 #include "../geometry/TurningPointCandidates.h"
@@ -299,7 +300,13 @@ namespace needleplan::detail
         const std::vector<TurningPoint> &waypointTurns(const Arc &reachable) const;
         /** Paths to \e target that leave the channel at \e reachable towards a waypoint. */
         void addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable, unsigned spinsBack,
-                                int target, double ceiling, std::vector<int> &added) const;
+                                int target, double ceiling, const NextTargetBound *rest,
+                                std::vector<int> &added) const;
+        /** The bound on the damage after the chain ending at \e node when its next insertion
+            reaches \e target and more targets remain, for the cut on legs above \e ceiling
+            (none without SearchSettings::curvatureBounds, a ceiling or such targets). */
+        std::optional<NextTargetBound> restBound(const CandidateTree &tree, int node, int target,
+                                                 double ceiling) const;
         /** Ends the path of \e legs at \e target, or turns towards another waypoint. */
         void addLegs(CandidateTree &tree, int node, std::vector<Leg> &legs, int target, unsigned turnsLeft,
                      double ceiling, std::vector<int> &added) const;

@@ -6,11 +6,13 @@
 #include "CandidateTree.h"
 
 #include "needleplan/geometry/Angles.h"
+#include "needleplan/Limits.h"
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/plan/ProblemWriter.h"
 #include "needleplan/plan/RandomProblem.h"
 #include "needleplan/search/AnalyticArcValidator.h"
 #include "needleplan/search/MultiTargetSearch.h"
+#include "needleplan/search/NextTargetBound.h"
 #include "needleplan/search/RemainingDamageBound.h"
 #include "needleplan/search/SearchSettingsFor.h"
 #include "needleplan/solver/ProblemSolver.h"
@@ -154,14 +156,17 @@ TEST(CurvatureBounds, CutNothingThatWinsWithIntermediateTurnsAndObstacles)
     }
 }
 
-TEST(CurvatureBounds, TheCutsOnPathsThroughWaypointsDropOnlyWhatCostsMoreThanTheCeiling)
+TEST(CurvatureBounds, TheCutsOnPathsThroughWaypointsDropOnlyWhatTheKeyPutsAboveTheCeiling)
 {
     // addChildren() drops a path through waypoints that costs more than its ceiling; the cuts
-    // (the legs' length budget, leastPathLength) may only leave out, before their turning points
-    // are found, paths that would be dropped so. So with the cuts on and off the same children
-    // come out, node for node, here at ceilings set to the very cost of a child (which is kept),
-    // from roots and from their children, with one and two turns a target.
-    std::size_t compared = 0, atCeiling = 0, throughWaypoints = 0;
+    // (the legs' length budget, leastPathLength, NextTargetBound) may only leave out, before
+    // their turning points are found, paths whose every completion costs more: each one the
+    // cost alone or the key (cost plus the remaining damage bound, which branch and bound cuts
+    // by) puts above the ceiling. So with the cuts on, the children are those with the cuts off,
+    // node for node and in order, less some whose key is above the ceiling. Here at ceilings
+    // set to the very cost of a child (which is kept), from roots and from their children (the
+    // last target: no later targets), with one and two turns a target.
+    std::size_t compared = 0, atCeiling = 0, throughWaypoints = 0, dropped = 0;
     for (const unsigned turns : {1u, 2u})
     {
         Problem problem = seeded(3, 3, 800 + turns, 2, turns == 1 ? 8 : 3);
@@ -177,33 +182,74 @@ TEST(CurvatureBounds, TheCutsOnPathsThroughWaypointsDropOnlyWhatCostsMoreThanThe
         std::vector<double> rotations;
         for (unsigned k = 0; k < on.rotationSamples; ++k)
             rotations.push_back(rotationSample(k, on.rotationSamples));
+        struct Child
+        {
+            std::vector<double> nodes;  // the child's and those of the legs it came through
+            double key{0.0};
+        };
+        auto grow = [&](const detail::ChainGrowth &growth, detail::CandidateTree &tree, int node, int target,
+                        double ceiling) {
+            const std::size_t mark = tree.nodes.size();
+            std::vector<int> added;
+            growth.addChildren(tree, node, target, added, ceiling);
+            std::vector<Child> children;
+            for (int child : added)
+            {
+                std::size_t from = std::size_t(child);
+                while (tree[int(from)].parent >= int(mark))
+                    from = std::size_t(tree[int(from)].parent);
+                detail::CandidateTree path;  // its links within it relative to its first node
+                for (std::size_t n = from; n <= std::size_t(child); ++n)
+                {
+                    detail::CandidateTree::Node copy = tree.nodes[n];
+                    for (int *link : {&copy.parent, &copy.branchFrom})
+                        if (*link >= int(from))
+                            *link = 1000000 + (*link - int(from));
+                    path.nodes.push_back(copy);
+                }
+                const double bound = uncut.remainingBound(tree, child);
+                children.push_back({nodesFrom(path, 0), tree[child].cost + bound * (1.0 - limit::kBoundSlack)});
+                atCeiling += tree[child].cost == ceiling ? 1 : 0;
+                throughWaypoints += tree[child].parent >= int(mark) ? 1 : 0;
+            }
+            tree.truncate(mark);
+            return children;
+        };
         auto compareAt = [&](detail::CandidateTree &tree, int node, int target) {
             const std::size_t mark = tree.nodes.size();
             std::vector<int> all;
             uncut.addChildren(tree, node, target, all);
-            std::vector<double> costs;
+            // The ceilings: children's costs, which keep them, and children's keys, which keep
+            // those with targets after them that the cut may not drop.
+            std::vector<double> costs, keys;
             for (int child : all)
+            {
                 costs.push_back(tree[child].cost);
+                keys.push_back(tree[child].cost + uncut.remainingBound(tree, child) * (1.0 - limit::kBoundSlack));
+            }
             tree.truncate(mark);
             std::sort(costs.begin(), costs.end());
-            for (const double fraction : {0.0, 0.3, 0.6})
+            std::sort(keys.begin(), keys.end());
+            for (const double fraction : {0.0, 0.3, 0.6, -0.2, -0.5, -0.8})
             {
                 if (costs.empty())
                     break;
-                const double ceiling = costs[std::size_t(fraction * double(costs.size() - 1))];
-                std::vector<int> expected, got;
-                uncut.addChildren(tree, node, target, expected, ceiling);
-                const std::vector<double> uncutNodes = nodesFrom(tree, mark);
-                for (int child : expected)
+                const std::vector<double> &from = fraction < 0.0 ? keys : costs;
+                const double ceiling = from[std::size_t(std::abs(fraction) * double(from.size() - 1))];
+                const std::vector<Child> expected = grow(uncut, tree, node, target, ceiling);
+                const std::vector<Child> got = grow(cut, tree, node, target, ceiling);
+                std::size_t k = 0;
+                for (const Child &child : expected)
                 {
-                    atCeiling += tree[child].cost == ceiling ? 1 : 0;
-                    throughWaypoints += tree[tree[child].parent].target < 0 ? 1 : 0;
+                    if (k < got.size() && got[k].nodes == child.nodes)
+                    {
+                        ++k;
+                        continue;
+                    }
+                    EXPECT_GT(child.key, ceiling) << "turns " << turns << ": a child the key keeps was cut";
+                    ++dropped;
                 }
-                tree.truncate(mark);
-                cut.addChildren(tree, node, target, got, ceiling);
-                EXPECT_EQ(nodesFrom(tree, mark), uncutNodes) << "turns " << turns << ", ceiling " << ceiling;
-                EXPECT_EQ(got, expected);
-                tree.truncate(mark);
+                EXPECT_EQ(k, got.size()) << "turns " << turns << ": a child the search without cuts has not";
                 ++compared;
             }
         };
@@ -223,8 +269,65 @@ TEST(CurvatureBounds, TheCutsOnPathsThroughWaypointsDropOnlyWhatCostsMoreThanThe
         }
     }
     EXPECT_GT(compared, 100u);
-    EXPECT_GT(atCeiling, 50u);         // children right at the ceiling, kept
+    EXPECT_GT(atCeiling, 50u);          // children right at the ceiling, kept
     EXPECT_GT(throughWaypoints, 100u);  // and paths through waypoints among them
+    EXPECT_GT(dropped, 20u);            // children cut for the targets after them
+}
+
+TEST(CurvatureBounds, TheNextTargetBoundIsNeverAboveAPathThroughWaypointsAndTheKeyAfterIt)
+{
+    // NextTargetBound from the start of each path through a waypoint to the next target must
+    // be at most the path's length plus remainingDamageBound after it (so that a cut by it drops
+    // only what the key puts above a ceiling): on every such child of every root, tree of arcs
+    // and pattern, 3 and 4 targets. It is also close enough to matter.
+    std::size_t paths = 0;
+    double tightest = 0.0;
+    for (const std::uint64_t seed : {801u, 802u, 803u})
+        for (const bool treeOfArcs : {true, false})
+        {
+            Problem problem = seeded(seed == 803 ? 4 : 3, 2, seed, 2, 8);
+            problem.intermediateTurns = 1;
+            problem.intermediateGrid = 3;
+            problem.intermediateRotations = 6;
+            problem.treeOfArcs = treeOfArcs;
+            const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+            const SearchSettings settings = settingsFor(problem, 1);
+            const detail::ChainGrowth growth(problem.radius, problem.targets, &validator, settings);
+            std::vector<double> rotations;
+            for (unsigned k = 0; k < settings.rotationSamples; ++k)
+                rotations.push_back(rotationSample(k, settings.rotationSamples));
+            const unsigned all = (1u << unsigned(problem.targets.size())) - 1u;
+            for (std::size_t p = 0; p < problem.ports.size(); ++p)
+            {
+                detail::CandidateTree tree;
+                std::vector<int> roots;
+                growth.addRoots(tree, problem.ports.port(p), 0, 1, rotations, roots);
+                for (int root : roots)
+                {
+                    const std::size_t mark = tree.nodes.size();
+                    std::vector<int> children;
+                    growth.addChildren(tree, root, 1, children);
+                    const NextTargetBound bound(growth.startArcs(tree, root), problem.targets, 1,
+                                                all & ~tree.reachedMask(root) & ~2u);
+                    for (int child : children)
+                    {
+                        int first = child;
+                        while (tree[first].parent >= int(mark))
+                            first = tree[first].parent;
+                        if (first == child)
+                            continue;  // no waypoint
+                        const double after = tree[child].cost - tree[root].cost + growth.remainingBound(tree, child);
+                        const double lower = bound.from(tree[first].arc.start());
+                        ASSERT_LE(lower, after * (1.0 + 1e-12)) << "seed " << seed << ", port " << p;
+                        tightest = std::max(tightest, lower / after);
+                        ++paths;
+                    }
+                    tree.truncate(mark);
+                }
+            }
+        }
+    EXPECT_GT(paths, 1000u);
+    EXPECT_GT(tightest, 0.8);
 }
 
 TEST(CurvatureBounds, ThePlansOfIntermediateTurnsReplay)
