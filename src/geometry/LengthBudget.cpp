@@ -26,14 +26,28 @@ namespace needleplan
         }
     }  // namespace
 
-    LengthBudget::LengthBudget(double length, double radius) : chordSquared_(-1.0), offsetSquared_(-1.0)
+    LengthBudget::LengthBudget(double length, double radius)
+      : chord_(-1.0), offset_(-1.0), chordSquared_(-1.0), offsetSquared_(-1.0)
     {
         if (!(length >= 0.0))
-            return;  // NaN or negative: no path at all, and -1 is below every squared distance
-        const double chord = length * (1.0 + kMargin);
-        const double offset = largestOffset(length, radius) * (1.0 + kMargin) + kMargin * length;
-        chordSquared_ = chord * chord;
-        offsetSquared_ = offset * offset;
+            return;  // NaN or negative: no path at all, and -1 is below every distance
+        chord_ = length * (1.0 + kMargin);
+        offset_ = largestOffset(length, radius) * (1.0 + kMargin) + kMargin * length;
+        chordSquared_ = chord_ * chord_;
+        offsetSquared_ = offset_ * offset_;
+    }
+
+    bool LengthBudget::mayReachNear(const Eigen::Vector3d &start, const Eigen::Vector3d &heading,
+                                    const Eigen::Vector3d &point, double tolerance, double headingTolerance) const
+    {
+        // |d'| <= |d| + tolerance, and |d' x h'| <= |d x h| + tolerance + |d| headingTolerance
+        // (|d x (h' - h)| <= |d| |h' - h|, |(d' - d) x h'| <= |d' - d|).
+        if (!(chord_ >= 0.0))
+            return false;
+        const Eigen::Vector3d d = point - start;
+        const double distance = d.norm();
+        const double slack = tolerance + distance * headingTolerance;
+        return !(distance > chord_ + tolerance) && !(d.cross(heading).norm() > offset_ + slack);
     }
 
     bool LengthBudget::mayReachFrom(const Arc &channel, const Eigen::Vector3d &point) const

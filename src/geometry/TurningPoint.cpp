@@ -57,15 +57,12 @@ namespace needleplan
             return angle > 0.0 && angle < kPi;
         }
 
-        /** turningPointAt(), with out.spin left NaN unless \e withSpin and out.next.angle as
-            \e nextAngle says. */
-        bool turnAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out, bool withSpin,
-                    NextAngle nextAngle = NextAngle::exact)
+        /** turnAt() from \e cosS = cos(s) and \e sinS = sin(s). */
+        bool turnAtFrom(const Arc &arc, double s, double cosS, double sinS, const Eigen::Vector3d &target,
+                        TurningPoint &out, bool withSpin, NextAngle nextAngle)
         {
             const double r = arc.radius;
             // Arc::pointAt, headingAt and bevelAt, the same expressions from one sine and cosine.
-            const double cosS = std::cos(s);
-            const double sinS = std::sin(s);
             const Eigen::Vector3d point = arc.center + r * (arc.e1 * cosS + arc.e2 * sinS);
             const Eigen::Vector3d heading = -arc.e1 * sinS + arc.e2 * cosS;
             const Eigen::Vector3d bevel = -(arc.e1 * cosS + arc.e2 * sinS);
@@ -91,6 +88,14 @@ namespace needleplan
             out.spin = withSpin ? spinTowards(bevel, out.next) : std::numeric_limits<double>::quiet_NaN();
             out.residual = std::abs(std::hypot(a, r - b) - r);
             return true;
+        }
+
+        /** turningPointAt(), with out.spin left NaN unless \e withSpin and out.next.angle as
+            \e nextAngle says. */
+        bool turnAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoint &out, bool withSpin,
+                    NextAngle nextAngle = NextAngle::exact)
+        {
+            return turnAtFrom(arc, s, std::cos(s), std::sin(s), target, out, withSpin, nextAngle);
         }
 
         void addAt(const Arc &arc, double s, const Eigen::Vector3d &target, TurningPoints &out, bool withSpin,
@@ -154,6 +159,41 @@ namespace needleplan
                 return sinDelta > kLeastSine && rho * sinDelta > kMargin * scale;
             }
 
+            /** The screen's margin on a root's direction (see candidates()). */
+            constexpr double kDirectionMargin = 1e-9;
+
+            /** The screen's test on an arc of at most half a turn: the root whose direction is
+                (\e cosRoot, \e sinRoot), scaled by rho (\e margin: kDirectionMargin rho), lies
+                before its start or (\e endKnown) past its end by more than round-off. */
+            bool clearlyOffArc(double cosRoot, double sinRoot, double margin, bool endKnown, double endCos,
+                               double endSin)
+            {
+                return sinRoot < -margin || (endKnown && endCos * sinRoot - endSin * cosRoot > margin);
+            }
+
+            /** The end direction is known well enough for the screen. */
+            bool endKnownFor(const Arc &arc, double endCos)
+            {
+                return endCos == endCos && arc.angle < kPi - 1e-3;
+            }
+
+            /** The closed form's quantities in the arc's frame (candidates()). */
+            struct ClosedForm
+            {
+                double rho, a0, b0, scale;
+            };
+
+            /** \e rel = target - centre, \e x and \e y its components along e1 and e2. */
+            ClosedForm closedForm(double r, const Eigen::Vector3d &rel, double x, double y)
+            {
+                const double rho2 = x * x + y * y;
+                const double rho = std::sqrt(rho2);
+                const double k = rel.squaredNorm() + r * r;
+                const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
+                const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
+                return {rho, a0, b0, k * k};
+            }
+
             /** The turning-point candidates, by the closed form; with \e screen, targets whose
                 roots lie off the arc by far more than round-off are ruled out first, without
                 acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN); with
@@ -179,12 +219,7 @@ namespace needleplan
                     if (!(lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y)))
                         return 0;
                 }
-                const double rho2 = x * x + y * y;
-                const double rho = std::sqrt(rho2);
-                const double k = rel.squaredNorm() + r * r;
-                const double a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
-                const double b0 = 4.0 * r * rho * (k - 2.0 * r * r);
-                const double scale = k * k;
+                const auto [rho, a0, b0, scale] = closedForm(r, rel, x, y);
 
                 std::size_t count = 0;
                 if (std::abs(b0) <= kCoefficientTolerance * scale)
@@ -219,14 +254,13 @@ namespace needleplan
                     // products; off by ~1e-15, against the margin 1e-9. With angle <= pi a root
                     // whose sine is below -1e-9 is beyond the end tolerances (1e-12) of
                     // onArcParameter, and so is one more than 1e-9 past the end direction.
-                    constexpr double kMargin = 1e-9;
                     // Scaled by rho: the signs need no division.
                     const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
                     const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
-                    const bool endKnown = endCos == endCos && arc.angle < kPi - 1e-3;
-                    const double margin = kMargin * rho;
+                    const bool endKnown = endKnownFor(arc, endCos);
+                    const double margin = kDirectionMargin * rho;
                     auto offArc = [&](int i) {
-                        return sinRoot[i] < -margin || (endKnown && endCos * sinRoot[i] - endSin * cosRoot[i] > margin);
+                        return clearlyOffArc(cosRoot[i], sinRoot[i], margin, endKnown, endCos, endSin);
                     };
                     if (offArc(0) && (offArc(1) || dropBackward()))
                         return 0;
@@ -316,6 +350,40 @@ namespace needleplan
             }
         }
 
+        int candidateDirections(const Arc &arc, const Eigen::Vector3d &target, double endCos, double endSin,
+                                std::array<std::array<double, 2>, 2> &directions)
+        {
+            // The screen's directions of the roots psi -+ delta (candidates()), those it keeps,
+            // normalised.
+            constexpr double kLeastSine = 1e-6;  // below, sin(delta) has lost too many digits
+            if (arc.angle > kPi)
+                return -1;  // the screen needs an arc of at most half a turn
+            const Eigen::Vector3d rel = target - arc.center;
+            const double x = rel.dot(arc.e1);
+            const double y = rel.dot(arc.e2);
+            const auto [rho, a0, b0, scale] = closedForm(arc.radius, rel, x, y);
+            if (std::abs(b0) <= kCoefficientTolerance * scale)
+                return -1;  // the ends of an arc on the target's own circle
+            const double cosU = a0 / b0;
+            if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
+                return 0;
+            const double c = std::clamp(cosU, -1.0, 1.0);
+            const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
+            if (sd < kLeastSine)
+                return -1;
+            const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
+            const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
+            const bool endKnown = endKnownFor(arc, endCos);
+            const double margin = kDirectionMargin * rho;
+            const double size = target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + arc.radius;
+            int count = 0;
+            for (int i = 0; i < 2; ++i)
+                if (!clearlyOffArc(cosRoot[i], sinRoot[i], margin, endKnown, endCos, endSin) &&
+                    !(i == 1 && surelyBackward(sd, rho, size)))
+                    directions[std::size_t(count++)] = {cosRoot[i] / rho, sinRoot[i] / rho};
+            return count;
+        }
+
         TurningPoints screenedTurningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target, double endCos,
                                                        double endSin)
         {
@@ -329,6 +397,12 @@ namespace needleplan
             std::array<double, 2> s{};
             const std::size_t count = candidates(arc, point, s, true, false, endCos, endSin, true);
             return turningPointsAt(arc, s, count, point, false, NextAngle::forwardOnly);
+        }
+
+        bool aimingTurnAt(const Arc &arc, double s, double cosS, double sinS, const Eigen::Vector3d &point,
+                          TurningPoint &out)
+        {
+            return turnAtFrom(arc, s, cosS, sinS, point, out, false, NextAngle::forwardOnly);
         }
 
         TurningPoints turningPointsWithoutSpin(const Arc &arc, const Eigen::Vector3d &target)

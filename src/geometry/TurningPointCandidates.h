@@ -29,6 +29,15 @@ namespace needleplan::detail
     std::size_t screenedTurningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, bool filter,
                                                double endCos, double endSin, std::array<double, 2> &s);
 
+    /** The directions (cos s, sin s) of the closed form's roots for \e target that the screen
+        of screenedTurningPointCandidates() (without the filter, \e endCos and \e endSin as
+        there) keeps, found without acos or atan2: each of its candidates s lies within 1e-9 of
+        one of them. Returns how many (0 to 2), or -1 where they are not known so (an arc beyond
+        half a turn, the target on the arc's own circle, within 1e-6 of a double root), for
+        cuts that need only where on the arc a turn could be. */
+    int candidateDirections(const Arc &arc, const Eigen::Vector3d &target, double endCos, double endSin,
+                            std::array<std::array<double, 2>, 2> &directions);
+
     /** Points as three coordinate arrays, for markPossibleTurns(). */
     struct PointColumns
     {
@@ -54,6 +63,13 @@ namespace needleplan::detail
         by an angle in (0, pi), each the same but for next.angle, which is not computed (NaN):
         saves an atan2 each. */
     TurningPoints screenedAimingTurns(const Arc &arc, const Eigen::Vector3d &point, double endCos, double endSin);
+
+    /** screenedAimingTurns()' turning point at its candidate \e s (screenedTurningPointCandidates'
+        without the filter) from \e cosS = std::cos(s) and \e sinS = std::sin(s): the same
+        TurningPoint, or false where it gives none, for searches that first look at the arc's
+        point and heading there. */
+    bool aimingTurnAt(const Arc &arc, double s, double cosS, double sinS, const Eigen::Vector3d &point,
+                      TurningPoint &out);
 
     /** findTurningPoints(arc, target), the same turning points but those that surely turn
         backward (as screenedTurningPointCandidates() leaves them out): every one a search can

@@ -42,6 +42,11 @@ namespace needleplan::detail
 
         constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
+        /** How far (in R) a leg's start found from the closed form's root directions, before
+            acos and atan2, may lie from the one found after (candidateDirections: 1e-9): the
+            cuts on legs give it that much room. */
+        constexpr double kDirectionSlack = 1e-6;
+
         /** Shortest arc before an intermediate turn, radians. */
         constexpr double kMinLegAngle = 1e-6;
 
@@ -677,47 +682,89 @@ namespace needleplan::detail
         std::vector<Leg> legs;
         const LengthBudget budget = legBudget(tree, node, legs, ceiling);
         const double cost = node >= 0 ? tree[node].cost : 0.0;
-        for (const TurningPoint &tp : waypointTurns(reachable))
+        const WaypointScan &scan = waypointScan(reachable);
+        const double r = reachable.radius;
+        for (const PossibleAim &aim : scan.aims)
         {
-            Leg leg;
-            leg.arc = extendedLeg(tp.next);
-            leg.branchFrom = on;
-            leg.turnParam = tp.s;
-            leg.spinsBack = spinsBack;
-            // The budget first (a few multiplications), then with the targets after this one.
-            if (!mayReachWithin(budget, leg.arc, target) ||
-                (rest != nullptr && cost + rest->from(leg.arc.start()) * (1.0 - limit::kBoundSlack) > ceiling))
+            // The cuts need only where a leg would start and its heading there: first, before
+            // acos and atan2, from the closed form's root directions (to round-off: with slack).
+            bool mayPass = aim.directions < 0;
+            for (int k = 0; k < aim.directions && !mayPass; ++k)
+            {
+                const auto [cosS, sinS] = aim.direction[std::size_t(k)];
+                const Eigen::Vector3d start = reachable.center + r * (reachable.e1 * cosS + reachable.e2 * sinS);
+                const Eigen::Vector3d heading = -reachable.e1 * sinS + reachable.e2 * cosS;
+                mayPass = legMayPass(budget, rest, cost, ceiling, start, heading, target, kDirectionSlack);
+            }
+            if (!mayPass)
                 continue;
-            legs.assign(1, leg);
-            addLegs(tree, node, legs, target, turnsLeft, ceiling, added);
+            const Eigen::Vector3d &waypoint = settings_.waypoints[aim.waypoint];
+            std::array<double, 2> params{};
+            const std::size_t count =
+                screenedTurningPointCandidates(reachable, waypoint, false, scan.endCos, scan.endSin, params);
+            for (std::size_t k = 0; k < count; ++k)
+            {
+                // Then exactly, with turnAt's start and heading, from the same sine and cosine.
+                const double cosS = std::cos(params[k]), sinS = std::sin(params[k]);
+                const Eigen::Vector3d start = reachable.center + r * (reachable.e1 * cosS + reachable.e2 * sinS);
+                const Eigen::Vector3d heading = -reachable.e1 * sinS + reachable.e2 * cosS;
+                TurningPoint tp;
+                if (!legMayPass(budget, rest, cost, ceiling, start, heading, target, 0.0) ||
+                    !aimingTurnAt(reachable, params[k], cosS, sinS, waypoint, tp) ||
+                    tp.residual > limit::kTurningPointResidual * radius_)
+                    continue;
+                Leg leg;
+                leg.arc = extendedLeg(tp.next);
+                leg.branchFrom = on;
+                leg.turnParam = tp.s;
+                leg.spinsBack = spinsBack;
+                legs.assign(1, leg);
+                addLegs(tree, node, legs, target, turnsLeft, ceiling, added);
+            }
         }
     }
 
-    const std::vector<TurningPoint> &ChainGrowth::waypointTurns(const Arc &reachable) const
+    bool ChainGrowth::legMayPass(const LengthBudget &budget, const NextTargetBound *rest, double cost,
+                                 double ceiling, const Eigen::Vector3d &start, const Eigen::Vector3d &heading,
+                                 int target, double slack) const
+    {
+        // The budget first (a few multiplications), then with the targets after this one, whose
+        // bound moves by at most twice as much as the start.
+        const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        const bool reachable = slack > 0.0 ? budget.mayReachNear(start, heading, point, slack * radius_, slack)
+                                           : budget.mayReach(start, heading, point);
+        return reachable && (rest == nullptr || !(cost + rest->from(start) * (1.0 - limit::kBoundSlack) >
+                                                  ceiling + 2.0 * slack * radius_));
+    }
+
+    const ChainGrowth::WaypointScan &ChainGrowth::waypointScan(const Arc &reachable) const
     {
         // The same arcs come back for each next target of a node (and, in a tree of arcs, for
         // its children): their answers are kept for the last few arcs, found by their bits.
         static_assert(sizeof(Arc) == 11 * sizeof(double), "Arc compared by its bits");
-        for (const WaypointTurns &scan : scans_)
+        for (const WaypointScan &scan : scans_)
             if (std::memcmp(&scan.arc, &reachable, sizeof(Arc)) == 0)
-                return scan.turns;
-        WaypointTurns &scan = scans_[nextScan_];
+                return scan;
+        WaypointScan &scan = scans_[nextScan_];
         nextScan_ = (nextScan_ + 1) % scans_.size();
         scan.arc = reachable;
-        scan.turns.clear();
-        // Most waypoints have no turning point on the arc: screened, they cost no acos or atan2.
-        // The screen's tests for all waypoints at once, in one loop, leave it about a fifth.
-        const double endCos = std::cos(reachable.angle), endSin = std::sin(reachable.angle);
-        markPossibleTurns(reachable, endCos, endSin, waypointColumns_, possibleTurns_);
+        scan.aims.clear();
+        // Most waypoints have no turning point on the arc: the screen's tests for all waypoints
+        // at once, in one loop, leave about one in eight.
+        scan.endCos = std::cos(reachable.angle);
+        scan.endSin = std::sin(reachable.angle);
+        markPossibleTurns(reachable, scan.endCos, scan.endSin, waypointColumns_, possibleTurns_);
         for (std::size_t w = 0; w < settings_.waypoints.size(); ++w)
         {
             if (possibleTurns_[w] == 0)
                 continue;
-            for (const TurningPoint &tp : screenedAimingTurns(reachable, settings_.waypoints[w], endCos, endSin))
-                if (!(tp.residual > limit::kTurningPointResidual * radius_))
-                    scan.turns.push_back(tp);
+            PossibleAim aim{w, 0, {}};
+            aim.directions =
+                candidateDirections(reachable, settings_.waypoints[w], scan.endCos, scan.endSin, aim.direction);
+            if (aim.directions != 0)
+                scan.aims.push_back(aim);
         }
-        return scan.turns;
+        return scan;
     }
 
     bool ChainGrowth::legProvablyAbove(const CandidateTree &tree, int node, const Arc &leg, int target,

@@ -294,10 +294,22 @@ namespace needleplan::detail
         /** A turn towards a waypoint (screenedAimingTurns()) an intermediate turn may take: within
             the residual, and not at the leg's very start. */
         bool isUsableAim(const TurningPoint &tp) const;
-        /** The turns from \e reachable towards each waypoint in turn (findTurningPoints' within
-            the residual and the forward-angle limit; their next.angle NaN, screenedAimingTurns()),
-            as the paths through waypoints try them. */
-        const std::vector<TurningPoint> &waypointTurns(const Arc &reachable) const;
+        /** A waypoint an arc may turn towards (markPossibleTurns), with its closed form's root
+            directions (candidateDirections: \e directions of them, or -1 if unknown). */
+        struct PossibleAim
+        {
+            std::size_t waypoint;
+            int directions;
+            std::array<std::array<double, 2>, 2> direction;
+        };
+        /** The waypoints \e reachable may turn towards, in turn, as the paths through waypoints
+            try them: a path is cut by where it would start before its turn is found. */
+        /** False if no path that leaves the arc at \e start, along \e heading, and reaches
+            \e target passes the cuts: the leg's budget and NextTargetBound \e rest (if any),
+            for a start and heading known to within \e slack (in R) of the leg's own. */
+        bool legMayPass(const LengthBudget &budget, const NextTargetBound *rest, double cost, double ceiling,
+                        const Eigen::Vector3d &start, const Eigen::Vector3d &heading, int target,
+                        double slack) const;
         /** Paths to \e target that leave the channel at \e reachable towards a waypoint. */
         void addLegsFromChannel(CandidateTree &tree, int node, int on, const Arc &reachable, unsigned spinsBack,
                                 int target, double ceiling, const NextTargetBound *rest,
@@ -339,17 +351,22 @@ namespace needleplan::detail
         std::vector<double> targetDistances_;  // |t_i - t_j|, row-major: the bounds' spanning trees
         mutable std::vector<Arc> channelArcs_;
         mutable std::vector<Segment> channelSegments_;
-        /** waypointTurns' answer for one arc. */
-        struct WaypointTurns
+        /** The waypoints an arc may turn towards, in turn, as the paths through waypoints try
+            them, with the cosine and sine of its angle: a path is cut by where it would start
+            before its turn is found. */
+        struct WaypointScan
         {
             Arc arc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0};
-            std::vector<TurningPoint> turns;
+            double endCos{0.0}, endSin{0.0};
+            std::vector<PossibleAim> aims;
         };
-        /** The waypoints as coordinate arrays, and which of them an arc may turn to (waypointTurns). */
+        /** The scan of \e reachable, kept or made. */
+        const WaypointScan &waypointScan(const Arc &reachable) const;
+        /** The waypoints as coordinate arrays, and which of them an arc may turn to (waypointScan). */
         PointColumns waypointColumns_;
         mutable std::vector<std::uint64_t> possibleTurns_;
-        /** waypointTurns' last answers (a ring): more than the arcs a node's children start on. */
-        mutable std::array<WaypointTurns, 16> scans_;
+        /** waypointScan's last answers (a ring): more than the arcs a node's children start on. */
+        mutable std::array<WaypointScan, 16> scans_;
         mutable std::size_t nextScan_{0};
     };
 }  // namespace needleplan::detail

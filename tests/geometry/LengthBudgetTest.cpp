@@ -156,3 +156,38 @@ TEST(LengthBudget, ANegativeOrNaNBudgetReachesNothingAndZeroOnlyTheStart)
     const double infinite = std::numeric_limits<double>::infinity();
     EXPECT_TRUE(LengthBudget(infinite, 1.5).mayReach(start, heading, start + 1e6 * Eigen::Vector3d::UnitZ()));
 }
+
+TEST(LengthBudget, NearAStartItKeepsEveryStartWithinTheTolerance)
+{
+    // mayReachNear(start, heading, point, e, eh) must be true wherever mayReach is for a start
+    // moved by up to e and a heading by up to eh: random points at the budget's very edge.
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const double radius = 1.5;
+    int kept = 0, tried = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+        const Eigen::Vector3d start = Eigen::Vector3d::Random();
+        const Eigen::Vector3d heading = randomUnit(rng);
+        const Eigen::Vector3d point = start + 3.0 * radius * unit(rng) * randomUnit(rng);
+        const double tolerance = 1e-6 * radius;
+        const Eigen::Vector3d movedStart = start + tolerance * unit(rng) * randomUnit(rng);
+        const Eigen::Vector3d movedHeading = (heading + 1e-6 * unit(rng) * randomUnit(rng)).normalized();
+        // The budget at which the moved start only just reaches the point.
+        const Eigen::Vector3d d = point - movedStart;
+        double lo = 0.0, hi = 10.0 * radius;
+        for (int k = 0; k < 80; ++k)
+        {
+            const double mid = 0.5 * (lo + hi);
+            (LengthBudget(mid, radius).mayReach(movedStart, movedHeading, point) ? hi : lo) = mid;
+        }
+        const LengthBudget budget(hi, radius);
+        if (!budget.mayReach(movedStart, movedHeading, point))
+            continue;
+        ++tried;
+        ASSERT_TRUE(budget.mayReachNear(start, heading, point, tolerance, 1e-6 * 1.0000001)) << i << " " << d.norm();
+        kept += budget.mayReach(start, heading, point) ? 0 : 1;
+    }
+    EXPECT_GT(tried, 19000);
+    EXPECT_GT(kept, 1000);  // where mayReach alone would have ruled the start out
+}

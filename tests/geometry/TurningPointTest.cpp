@@ -246,6 +246,54 @@ TEST(TurningPoints, AimingTurnsAreTheScreenedOnesThatTurnForwardBitForBit)
     EXPECT_GT(nearHalfTurn, 500);  // the cases at the edge were reached
 }
 
+TEST(TurningPoints, EveryScreenedCandidateLiesAlongOneOfTheCandidateDirections)
+{
+    // candidateDirections() gives, without acos or atan2, the directions of the roots the
+    // screen keeps: every candidate of screenedTurningPointCandidates() must lie within 1e-9 of
+    // one of them, on arcs up to half a turn and on legs (pi (1 - 1e-9)), with the end's
+    // direction given and not, for targets near and far, near double roots and on the arc's
+    // own circle (where it may say it does not know).
+    RandomGeometry random(53);
+    constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+    int candidates = 0, unknown = 0, fewer = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+        Arc arc = random.arc(kPi);
+        if (i % 3 == 0)
+            arc.angle = kPi * (1.0 - 1e-9);
+        Eigen::Vector3d target = arc.center + random.point(2.5 * arc.radius);
+        if (i % 5 == 0)
+            target = reachedFrom(arc, random.uniform(0.0, arc.angle), random.uniform(-kPi, kPi),
+                                 random.uniform(0.0, kPi));
+        if (i % 97 == 0)
+            target = arc.pointAt(random.uniform(0.0, 2.0 * kPi));  // on the arc's own circle
+        const double endCos = i % 2 == 0 ? std::cos(arc.angle) : kUnknown;
+        const double endSin = i % 2 == 0 ? std::sin(arc.angle) : kUnknown;
+        std::array<std::array<double, 2>, 2> directions{};
+        const int count = detail::candidateDirections(arc, target, endCos, endSin, directions);
+        std::array<double, 2> s{};
+        const std::size_t found = detail::screenedTurningPointCandidates(arc, target, false, endCos, endSin, s);
+        if (count < 0)
+        {
+            ++unknown;
+            continue;
+        }
+        fewer += count < 2 ? 1 : 0;
+        for (std::size_t k = 0; k < found; ++k)
+        {
+            ++candidates;
+            double nearest = std::numeric_limits<double>::infinity();
+            for (int d = 0; d < count; ++d)
+                nearest = std::min(nearest, std::hypot(directions[std::size_t(d)][0] - std::cos(s[k]),
+                                                       directions[std::size_t(d)][1] - std::sin(s[k])));
+            EXPECT_LT(nearest, 1e-9) << "case " << i << ", s " << s[k];
+        }
+    }
+    EXPECT_GT(candidates, 5000);
+    EXPECT_GT(fewer, 2000);  // the screen's verdicts on single roots are given too
+    EXPECT_GT(unknown, 0);
+}
+
 TEST(TurningPoints, PossibleTurnsRuleOutOnlyPointsTheScreenFindsNothingFor)
 {
     // markPossibleTurns() may mark a point impossible only where the screened closed form finds

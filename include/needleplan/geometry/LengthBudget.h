@@ -31,6 +31,12 @@ namespace needleplan
             return !(d.squaredNorm() > chordSquared_) && !(d.cross(heading).squaredNorm() > offsetSquared_);
         }
 
+        /** \brief mayReach() for a start and heading known to round-off: true whenever
+            mayReach(start', heading', point) is, for every start' and heading' with
+            |start' - start| <= \e tolerance and |heading' - heading| <= \e headingTolerance. */
+        bool mayReachNear(const Eigen::Vector3d &start, const Eigen::Vector3d &heading, const Eigen::Vector3d &point,
+                          double tolerance, double headingTolerance) const;
+
         /** \brief False only if every such path that leaves a point of \e channel along the
             channel's heading there and reaches \e point is longer than the budget: the distance
             to the channel's circle and to the nearest of its tangent lines, bounded below without
@@ -38,7 +44,10 @@ namespace needleplan
         bool mayReachFrom(const Arc &channel, const Eigen::Vector3d &point) const;
 
     private:
-        /** The squared chord and offset beyond which no path of the budget ends (-1: none at all). */
+        /** The chord and offset beyond which no path of the budget ends (-1: none at all), and
+            their squares. */
+        double chord_;
+        double offset_;
         double chordSquared_;
         double offsetSquared_;
     };
