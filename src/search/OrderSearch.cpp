@@ -1,6 +1,7 @@
 #include "OrderSearch.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <utility>
 
@@ -76,18 +77,38 @@ namespace needleplan::detail
         /** The targets a chain ending at \e node may reach next: \e rootSecond, the one its
             root's rotation convention fixed, at depth 0, the next of a fixed order, or any not
             reached yet. */
-        std::vector<int> nextTargetsOf(const CandidateTree &tree, int node, std::size_t depth, std::size_t n,
-                                       const std::vector<int> *order, int rootSecond)
+        /** Targets in increasing order, as a chain's reached mask leaves them: no allocation. */
+        struct TargetList
         {
+            std::array<int, 32> targets{};  // as many as an unsigned mask's bits
+            std::size_t count{0};
+
+            void add(int target)
+            {
+                targets[count++] = target;
+            }
+            const int *begin() const
+            {
+                return targets.data();
+            }
+            const int *end() const
+            {
+                return targets.data() + count;
+            }
+        };
+
+        TargetList nextTargetsOf(const CandidateTree &tree, int node, std::size_t depth, std::size_t n,
+                                 const std::vector<int> *order, int rootSecond)
+        {
+            TargetList next;
             if (order != nullptr)
-                return {(*order)[depth + 1]};
-            if (depth == 0)
-                return {rootSecond};
-            const unsigned reached = tree.reachedMask(node);
-            std::vector<int> next;
-            for (int t = 0; t < int(n); ++t)
-                if ((reached & (1u << unsigned(t))) == 0)
-                    next.push_back(t);
+                next.add((*order)[depth + 1]);
+            else if (depth == 0)
+                next.add(rootSecond);
+            else
+                for (int t = 0; t < int(n); ++t)
+                    if ((tree.reachedMask(node) & (1u << unsigned(t))) == 0)
+                        next.add(t);
             return next;
         }
 
@@ -107,26 +128,32 @@ namespace needleplan::detail
             return tree[node].cost + growth.remainingBound(tree, node) * (1.0 - kBoundSlack);
         }
 
-        /** \e nodes within the spin limit with their keys, in the order given. */
-        std::vector<std::pair<double, int>> keyed(const ChainGrowth &growth, const CandidateTree &tree,
-                                                  const std::vector<int> &nodes)
+        /** \e nodes within the spin limit with their keys, in the order given, into \e result. */
+        void keyed(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
+                   std::vector<std::pair<double, int>> &result)
         {
-            std::vector<std::pair<double, int>> result;
+            result.clear();
             result.reserve(nodes.size());
             for (int node : nodes)
                 if (growth.withinSpinLimit(tree, node))
                     result.emplace_back(keyOf(growth, tree, node), node);
+        }
+
+        std::vector<std::pair<double, int>> keyed(const ChainGrowth &growth, const CandidateTree &tree,
+                                                  const std::vector<int> &nodes)
+        {
+            std::vector<std::pair<double, int>> result;
+            keyed(growth, tree, nodes, result);
             return result;
         }
 
-        /** \e nodes with their keys, in increasing key (ties keep the order given). */
-        std::vector<std::pair<double, int>> rankedByKey(const ChainGrowth &growth, const CandidateTree &tree,
-                                                        const std::vector<int> &nodes)
+        /** \e nodes with their keys, in increasing key (ties keep the order given), into \e ranked. */
+        void rankByKey(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
+                       std::vector<std::pair<double, int>> &ranked)
         {
-            std::vector<std::pair<double, int>> ranked = keyed(growth, tree, nodes);
+            keyed(growth, tree, nodes, ranked);
             std::stable_sort(ranked.begin(), ranked.end(),
                              [](const auto &a, const auto &b) { return a.first < b.first; });
-            return ranked;
         }
 
         /** The roots' places in \e roots with their keys, in increasing key (ties keep the order
@@ -152,7 +179,7 @@ namespace needleplan::detail
             return ranked;
         }
 
-        /** rankedByKey()'s order for \e nodes in increasing node (as a level of the beam is):
+        /** rankByKey()'s order for \e nodes in increasing node (as a level of the beam is):
             ties by key go to the lower node. */
         bool byKeyThenNode(const std::pair<double, int> &a, const std::pair<double, int> &b)
         {
@@ -243,6 +270,7 @@ namespace needleplan::detail
         order_ = order;
         tree_ = CandidateTree();
         expanded_ = 0;
+        levels_.resize(growth_.targets().size());  // one per depth descend() reaches: never moved there
         startFromIncumbent();
         const Roots roots = addAllRoots(growth_, tree_, port_, rotations_, order_, true);
         const bool single = growth_.targets().size() == 1;
@@ -278,14 +306,18 @@ namespace needleplan::detail
         }
         if (++expanded_ > nodeBudget_ || stop_())
             return;
-        // Children live above this mark and are dropped when the branch is done.
+        // Children live above this mark and are dropped when the branch is done; the lists of
+        // each depth are kept between calls, so that the search does not allocate.
         const std::size_t mark = tree_.nodes.size();
-        std::vector<int> children;
+        std::vector<int> &children = levels_[depth].children;
+        std::vector<std::pair<double, int>> &ranked = levels_[depth].ranked;
+        children.clear();
         // Paths through waypoints are never the pattern's: one that provably costs more than the
         // best so far would be cut by its key anyway, so it need not be built.
         for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond))
             addChildrenOf(growth_, tree_, node, target, children, best_);
-        for (const auto &[key, child] : rankedByKey(growth_, tree_, children))
+        rankByKey(growth_, tree_, children, ranked);
+        for (const auto &[key, child] : ranked)
         {
             if (blocked(node) || exhausted())
                 break;
@@ -354,7 +386,7 @@ namespace needleplan::detail
             // The beam: the least keys among the chains the validator allows (their earlier
             // arcs were checked when they entered the beam one depth up).
             // Only the first width in rank order are sorted at first: the rest only if blocked
-            // chains among them leave the beam short (the same order as rankedByKey()'s).
+            // chains among them leave the beam short (the same order as rankByKey()'s).
             std::vector<int> beam;
             std::vector<std::pair<double, int>> ranked = keyed(growth, tree, level);
             std::size_t sorted = std::min<std::size_t>(width, ranked.size());

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace needleplan::detail
@@ -78,6 +79,13 @@ namespace needleplan::detail
         std::optional<InsertionChain> incumbent_;
         const std::vector<int> *order_{nullptr};
         CandidateTree tree_;
+        /** descend()'s lists at each depth, kept between calls. */
+        struct Level
+        {
+            std::vector<int> children;
+            std::vector<std::pair<double, int>> ranked;
+        };
+        std::vector<Level> levels_;
         double best_{std::numeric_limits<double>::infinity()};
         double bestPattern_{std::numeric_limits<double>::infinity()};
         bool tiedBest_{false};
