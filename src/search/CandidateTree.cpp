@@ -268,7 +268,8 @@ namespace needleplan::detail
     {
         const SearchLimits &limits = settings_.limits;
         return entersTissue(arc) && withinArcLimits(arc, limits) &&
-               !(limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) && withinLength(arc.length(), limits);
+               !(limits.minEntryHeadingZ && arc.e2.z() < *limits.minEntryHeadingZ) &&
+               withinLength(arc.length(), limits);
     }
 
     void ChainGrowth::addRoots(CandidateTree &tree, const Eigen::Vector3d &port, int first, int second,
@@ -320,7 +321,8 @@ namespace needleplan::detail
             {
                 const double alpha = rotationSample(k, settings_.intermediateRotations);
                 const Arc arc = aimed.arcAt(alpha);
-                if (!entersTissue(arc) || (settings_.limits.minEntryHeadingZ && arc.e2.z() < *settings_.limits.minEntryHeadingZ))
+                const std::optional<double> &minHeadingZ = settings_.limits.minEntryHeadingZ;
+                if (!entersTissue(arc) || (minHeadingZ && arc.e2.z() < *minHeadingZ))
                     continue;
                 Leg leg;
                 leg.arc = extendedLeg(arc);
@@ -352,7 +354,8 @@ namespace needleplan::detail
         const Eigen::Vector3d chord = target - port;
         if (!(chord.norm() > 0.0))
             return;
-        const Eigen::Vector3d heading = settings_.entryHeading ? *settings_.entryHeading : coneHeading(chord.normalized());
+        const Eigen::Vector3d heading =
+            settings_.entryHeading ? *settings_.entryHeading : coneHeading(chord.normalized());
         const std::optional<double> &minZ = settings_.limits.minEntryHeadingZ;
         // The cone's own heading may fall an ulp below it: the limit is checked with that slack.
         if (!(heading.z() > 0.0) || (minZ && heading.z() < *minZ - 1e-12))
@@ -404,7 +407,8 @@ namespace needleplan::detail
                 const CsPath path = shortestCsPath(channel.frameAt(u), point, radius_);
                 const double cost = tree[node].cost + path.length();
                 // A zero-length insertion would be a target on the channel itself.
-                if (!path.reachable || !(path.arc.angle < kPi) || !(path.length() > limit::kCoincidenceTolerance * radius_) ||
+                if (!path.reachable || !(path.arc.angle < kPi) ||
+                    !(path.length() > limit::kCoincidenceTolerance * radius_) ||
                     !withinInsertionLimits(path.arc, path.straight) || !withinLength(cost, settings_.limits))
                     continue;
                 CandidateTree::Node child;

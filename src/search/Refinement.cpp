@@ -139,7 +139,8 @@ namespace needleplan
                                            ports_.z);
                 // The turning points are re-chosen at every trial: the objective is the least
                 // damage of the order there, continuous where the chain's choice switches.
-                std::optional<InsertionChain> chain = search_.bestChainAt(port, start_.order, start_.rotation + x[2] * step_[2]);
+                std::optional<InsertionChain> chain =
+                    search_.bestChainAt(port, start_.order, start_.rotation + x[2] * step_[2]);
                 if (!chain)
                     return penalty_;
                 const double damage = chain->damage();
@@ -442,7 +443,8 @@ namespace needleplan
                 std::vector<std::size_t> ranked(std::min(map.size(), cells.ports.size()));
                 std::iota(ranked.begin(), ranked.end(), std::size_t(0));
                 // The cheapest cells first; ties to the lower index, so the starts are fixed.
-                std::stable_sort(ranked.begin(), ranked.end(), [&map](std::size_t a, std::size_t b) { return map[a] < map[b]; });
+                std::stable_sort(ranked.begin(), ranked.end(),
+                                 [&map](std::size_t a, std::size_t b) { return map[a] < map[b]; });
                 for (std::size_t k = 0; k < ranked.size() && k < perOrder && std::isfinite(map[ranked[k]]); ++k)
                     if (const auto chain = search.bestChain(cells.ports[ranked[k]], cells.orders[o]))
                         starts.push_back({chain->port, chain->order, chain->rotation});
@@ -468,7 +470,8 @@ namespace needleplan
                                  const SearchedCells &cells, const PortGrid &ports, const RefinementSettings &settings)
     {
         Refinement result = refineChain(search, gridBest, ports);
-        const std::vector<Start> starts = startsFor(search, cells, ports, gridBest, result.chain, settings.startsPerOrder);
+        const std::vector<Start> starts =
+            startsFor(search, cells, ports, gridBest, result.chain, settings.startsPerOrder);
         const double penalty = 10.0 * result.gridDamage + 1.0;
         std::vector<LocalResult> solved(starts.size());
         inParallel(starts.size(), settings.threads, [&](std::size_t i) {
@@ -538,8 +541,10 @@ namespace needleplan
                                 SearchSettings settings = trialSettings(search);
                                 settings.waypoints.clear();
                                 for (std::size_t k = 0; k < moved.size(); ++k)
-                                    settings.waypoints.push_back(grid[moved[k]] +
-                                                                 Eigen::Vector3d(values[2 * k], values[2 * k + 1], 0.0));
+                                {
+                                    const Eigen::Vector3d shift(values[2 * k], values[2 * k + 1], 0.0);
+                                    settings.waypoints.push_back(grid[moved[k]] + shift);
+                                }
                                 const MultiTargetSearch trial(search.radius(), search.targets(), search.validator(),
                                                               settings);
                                 return trial.bestChainAt(port, start.order, rotation);
@@ -571,8 +576,9 @@ namespace needleplan
         ExtendedSolve solve(search, ports, start, false, {step, step}, 2.0,
                             [&](const Eigen::Vector3d &port, double, const std::vector<double> &values) {
                                 SearchSettings settings = trialSettings(search);
-                                settings.entryHeading =
-                                    (heading + std::tan(values[0]) * across1 + std::tan(values[1]) * across2).normalized();
+                                const Eigen::Vector3d tilted =
+                                    heading + std::tan(values[0]) * across1 + std::tan(values[1]) * across2;
+                                settings.entryHeading = tilted.normalized();
                                 const MultiTargetSearch trial(search.radius(), search.targets(), search.validator(),
                                                               settings);
                                 return trial.bestChainAt(port, start.order, 0.0);
@@ -604,8 +610,8 @@ namespace needleplan
         result.gridDamage = result.refinedDamage = gridBest.damage();
         const std::array<double, 3> lo{ports.xMin, ports.yMin, -1e300};
         const std::array<double, 3> hi{ports.xMax, ports.yMax, 1e300};
-        std::array<double, 3> step{gridStep(ports.xMin, ports.xMax, ports.nx), gridStep(ports.yMin, ports.yMax, ports.ny),
-                                   2.0 * kPi / 360.0};
+        std::array<double, 3> step{gridStep(ports.xMin, ports.xMax, ports.nx),
+                                   gridStep(ports.yMin, ports.yMax, ports.ny), 2.0 * kPi / 360.0};
         Point best{gridBest.port.x(), gridBest.port.y(), gridBest.rotation};
         // A blocked or unreachable trial costs more than any real chain, but stays finite so
         // that Brent's parabolic steps stay defined.

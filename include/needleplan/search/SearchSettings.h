@@ -45,8 +45,9 @@ namespace needleplan
     /** \brief The order search for \e targets targets: \e requested if set, else automatic:
         exhaustive up to 5 targets (limit::kAutoExhaustiveTargets; it also gives one damage map
         per order and is the fastest there) unless intermediate turns are allowed, branch and
-        bound up to 8 (limit::kAutoBranchAndBoundTargets), the beam search beyond. With intermediate turns each target has hundreds of ways in, and only branch and
-        bound's pruning keeps that tractable. */
+        bound up to 8 (limit::kAutoBranchAndBoundTargets), the beam search beyond. With
+        intermediate turns each target has hundreds of ways in, and only branch and bound's
+        pruning keeps that tractable. */
     inline OrderSearch orderSearchFor(std::size_t targets, std::optional<OrderSearch> requested = std::nullopt,
                                       unsigned intermediateTurns = 0)
     {
