@@ -803,7 +803,12 @@ namespace needleplan::detail
         const unsigned after = node >= 0 ? allTargets() & ~tree.reachedMask(node) & ~(1u << unsigned(target)) : 0u;
         if (settings_.maxIntermediateTurns == 0 || !settings_.curvatureBounds || !(ceiling < kNoCeiling) || after == 0)
             return std::nullopt;
-        return NextTargetBound(startArcs(tree, node), targets_, target, after);
+        channelArcs_.clear();
+        if (settings_.treeOfArcs)
+            tree.reachableArcs(node, channelArcs_);
+        else
+            channelArcs_.push_back(tree[node].arc);
+        return NextTargetBound(channelArcs_, targets_, target, after);
     }
 
     bool ChainGrowth::mayReachWithin(const LengthBudget &budget, const Arc &leg, int target) const

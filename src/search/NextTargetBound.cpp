@@ -11,14 +11,14 @@ namespace needleplan
                                      int next, unsigned remaining)
       : next_(targets[std::size_t(next)])
     {
-        for (std::size_t u = 0; u < targets.size(); ++u)
+        for (std::size_t u = 0; u < targets.size() && count_ < later_.size(); ++u)
             if ((remaining & (1u << unsigned(u))) != 0 && int(u) != next)
-                later_.push_back({targets[u], std::numeric_limits<double>::infinity(), (targets[u] - next_).norm()});
+                later_[count_++] = {targets[u], std::numeric_limits<double>::infinity(), (targets[u] - next_).norm()};
         for (const Arc &arc : channel)
         {
             const detail::ArcDistance distance(arc);
-            for (Later &later : later_)
-                later.toChannel = std::min(later.toChannel, distance(later.point));
+            for (std::size_t i = 0; i < count_; ++i)
+                later_[i].toChannel = std::min(later_[i].toChannel, distance(later_[i].point));
         }
     }
 
@@ -26,8 +26,9 @@ namespace needleplan
     {
         const double chord = (next_ - start).norm();
         double after = 0.0;
-        for (const Later &later : later_)
+        for (std::size_t i = 0; i < count_; ++i)
         {
+            const Later &later = later_[i];
             const double fromPath = 0.5 * ((later.point - start).norm() + later.toNext - chord);
             after = std::max(after, std::min(later.toChannel, fromPath));
         }

@@ -3,7 +3,11 @@
 
 #include "needleplan/geometry/Arc.h"
 
+#include "needleplan/Limits.h"
+
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <vector>
 
 namespace needleplan
@@ -27,7 +31,8 @@ namespace needleplan
     public:
         /** \brief For chains whose later insertions may start on \e channel (the chain's arcs the
             needle can retract to), with the targets whose bit is set in \e remaining (not
-            \e next) still to reach after \e next. */
+            \e next) still to reach after \e next (beyond limit::kMaxTargets of them the rest are
+            left out, which only weakens the bound). */
         NextTargetBound(const std::vector<Arc> &channel, const std::vector<Eigen::Vector3d> &targets, int next,
                         unsigned remaining);
 
@@ -43,7 +48,8 @@ namespace needleplan
             double toNext;     // |t - u|
         };
         Eigen::Vector3d next_;
-        std::vector<Later> later_;
+        std::array<Later, limit::kMaxTargets> later_;  // the first count_: no allocation
+        std::size_t count_{0};
     };
 }  // namespace needleplan
 
