@@ -7,6 +7,7 @@
 #include "needleplan/geometry/LateralReach.h"
 #include "needleplan/geometry/TipFrame.h"
 #include "needleplan/geometry/TurningPoint.h"
+#include "support/RandomPaths.h"
 
 #include <gtest/gtest.h>
 
@@ -15,57 +16,22 @@
 #include <random>
 
 using namespace needleplan;
+using testing_support::randomArc;
 
 namespace
 {
     const double kPiT = std::acos(-1.0);
 
-    Eigen::Vector3d randomUnit(std::mt19937_64 &rng)
-    {
-        std::normal_distribution<double> gauss;
-        Eigen::Vector3d v(gauss(rng), gauss(rng), gauss(rng));
-        return v.normalized();
-    }
-
-    /** A random arc of radius \e radius: a random tip frame, a random angle in (0, 2 pi). */
-    Arc randomArc(std::mt19937_64 &rng, double radius)
-    {
-        std::uniform_real_distribution<double> angle(0.01, 2.0 * kPiT - 0.01);
-        const Eigen::Vector3d heading = randomUnit(rng);
-        const Eigen::Vector3d bevel = heading.cross(randomUnit(rng)).normalized();
-        return Arc::fromTip(TipFrame(Eigen::Vector3d::Random(), heading, bevel), radius, angle(rng));
-    }
-
     /** The offset from the start's heading line and the length, at every step of a random path
-        of curvature at most 1/R: Euler steps of the test's own rotation of the heading. */
+        of curvature at most 1/R from the origin along z. */
     template <typename Visit>
     void walkRandomPath(std::mt19937_64 &rng, double radius, Visit visit)
     {
-        std::uniform_real_distribution<double> unit(0.0, 1.0);
-        const Eigen::Vector3d start = Eigen::Vector3d::Zero();
         const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-        Eigen::Vector3d position = start, heading = axis;
-        Eigen::Vector3d bend = Eigen::Vector3d::UnitX();
-        double length = 0.0;
-        const double step = 1e-3 * radius;
-        for (int piece = 0; piece < 6; ++piece)
-        {
-            // A spin to a random bending plane, then a piece of random curvature in [0, 1/R].
-            bend = heading.cross(randomUnit(rng)).normalized();
-            const double curvature = unit(rng) < 0.2 ? 0.0 : (unit(rng) < 0.5 ? 1.0 : unit(rng)) / radius;
-            const int steps = int(unit(rng) * 1500.0);
-            for (int k = 0; k < steps; ++k)
-            {
-                const Eigen::AngleAxisd turn(curvature * step, heading.cross(bend).normalized());
-                const Eigen::Vector3d next = (turn * heading).normalized();
-                position += 0.5 * step * (heading + next);  // the chord of the step, shorter than it
-                bend = (turn * bend).normalized();
-                heading = next;
-                length += step;
-                const Eigen::Vector3d d = position - start;
-                visit((d - d.dot(axis) * axis).norm(), length);
-            }
-        }
+        testing_support::walkRandomPath(rng, Eigen::Vector3d::Zero(), axis, radius, 6, 1500.0,
+                                        [&](const Eigen::Vector3d &d, double length) {
+                                            visit((d - d.dot(axis) * axis).norm(), length);
+                                        });
     }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include "needleplan/geometry/LengthBudget.h"
 #include "needleplan/geometry/TipFrame.h"
 #include "needleplan/geometry/TurningPoint.h"
+#include "support/RandomPaths.h"
 
 #include <gtest/gtest.h>
 
@@ -17,53 +18,13 @@
 #include <random>
 
 using namespace needleplan;
+using testing_support::randomArc;
+using testing_support::randomUnit;
+using testing_support::walkRandomPath;
 
 namespace
 {
     const double kPiT = std::acos(-1.0);
-
-    Eigen::Vector3d randomUnit(std::mt19937_64 &rng)
-    {
-        std::normal_distribution<double> gauss;
-        return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
-    }
-
-    /** Every step of a random path of curvature at most 1/R from \e start along \e heading:
-        spins to random bending planes, pieces of random curvature in [0, 1/R] (straight ones
-        too), by the test's own Euler steps of the heading; visit(position, length). */
-    template <typename Visit>
-    void walkRandomPath(std::mt19937_64 &rng, const Eigen::Vector3d &start, Eigen::Vector3d heading, double radius,
-                        Visit visit)
-    {
-        std::uniform_real_distribution<double> unit(0.0, 1.0);
-        Eigen::Vector3d position = start;
-        double length = 0.0;
-        const double step = 1e-3 * radius;
-        for (int piece = 0; piece < 5; ++piece)
-        {
-            Eigen::Vector3d bend = heading.cross(randomUnit(rng)).normalized();
-            const double curvature = unit(rng) < 0.2 ? 0.0 : (unit(rng) < 0.5 ? 1.0 : unit(rng)) / radius;
-            const int steps = int(unit(rng) * 1200.0);
-            for (int k = 0; k < steps; ++k)
-            {
-                const Eigen::AngleAxisd turn(curvature * step, heading.cross(bend).normalized());
-                const Eigen::Vector3d next = (turn * heading).normalized();
-                position += 0.5 * step * (heading + next);  // the chord of the step, shorter than it
-                bend = (turn * bend).normalized();
-                heading = next;
-                length += step;
-                visit(position, length);
-            }
-        }
-    }
-
-    Arc randomArc(std::mt19937_64 &rng, double radius)
-    {
-        std::uniform_real_distribution<double> angle(0.01, 2.0 * kPiT - 0.01);
-        const Eigen::Vector3d heading = randomUnit(rng);
-        const Eigen::Vector3d bevel = heading.cross(randomUnit(rng)).normalized();
-        return Arc::fromTip(TipFrame(Eigen::Vector3d::Random(), heading, bevel), radius, angle(rng));
-    }
 }  // namespace
 
 TEST(LengthBudget, NoPathOfBoundedCurvatureEndsWhereItRulesOut)
@@ -75,7 +36,7 @@ TEST(LengthBudget, NoPathOfBoundedCurvatureEndsWhereItRulesOut)
     {
         const Eigen::Vector3d start = Eigen::Vector3d::Random();
         const Eigen::Vector3d heading = randomUnit(rng);
-        walkRandomPath(rng, start, heading, radius, [&](const Eigen::Vector3d &position, double length) {
+        walkRandomPath(rng, start, heading, radius, 5, 1200.0, [&](const Eigen::Vector3d &position, double length) {
             ASSERT_TRUE(LengthBudget(length, radius).mayReach(start, heading, position)) << path << " " << length;
             ++points;
             ruledOut += !LengthBudget(0.7 * length, radius).mayReach(start, heading, position);
