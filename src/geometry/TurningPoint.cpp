@@ -160,10 +160,10 @@ namespace needleplan
             }
 
             /** The screen's margin on a root's direction (see candidates()). */
-            constexpr double kDirectionMargin = 1e-9;
+            constexpr double kRootDirectionMargin = 1e-9;
 
             /** The screen's test on an arc of at most half a turn: the root whose direction is
-                (\e cosRoot, \e sinRoot), scaled by rho (\e margin: kDirectionMargin rho), lies
+                (\e cosRoot, \e sinRoot), scaled by rho (\e margin: kRootDirectionMargin rho), lies
                 before its start or (\e endKnown) past its end by more than round-off. */
             bool clearlyOffArc(double cosRoot, double sinRoot, double margin, bool endKnown, double endCos,
                                double endSin)
@@ -219,7 +219,9 @@ namespace needleplan
                     if (!(lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y)))
                         return 0;
                 }
-                const auto [rho, a0, b0, scale] = closedForm(r, rel, x, y);
+                const ClosedForm form = closedForm(r, rel, x, y);
+                // Plain copies: a lambda below uses rho (C++17 lambdas cannot capture bindings).
+                const double rho = form.rho, a0 = form.a0, b0 = form.b0, scale = form.scale;
 
                 std::size_t count = 0;
                 if (std::abs(b0) <= kCoefficientTolerance * scale)
@@ -258,7 +260,7 @@ namespace needleplan
                     const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
                     const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
                     const bool endKnown = endKnownFor(arc, endCos);
-                    const double margin = kDirectionMargin * rho;
+                    const double margin = kRootDirectionMargin * rho;
                     auto offArc = [&](int i) {
                         return clearlyOffArc(cosRoot[i], sinRoot[i], margin, endKnown, endCos, endSin);
                     };
@@ -361,7 +363,8 @@ namespace needleplan
             const Eigen::Vector3d rel = target - arc.center;
             const double x = rel.dot(arc.e1);
             const double y = rel.dot(arc.e2);
-            const auto [rho, a0, b0, scale] = closedForm(arc.radius, rel, x, y);
+            const ClosedForm form = closedForm(arc.radius, rel, x, y);
+            const double rho = form.rho, a0 = form.a0, b0 = form.b0, scale = form.scale;
             if (std::abs(b0) <= kCoefficientTolerance * scale)
                 return -1;  // the ends of an arc on the target's own circle
             const double cosU = a0 / b0;
@@ -374,7 +377,7 @@ namespace needleplan
             const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
             const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
             const bool endKnown = endKnownFor(arc, endCos);
-            const double margin = kDirectionMargin * rho;
+            const double margin = kRootDirectionMargin * rho;
             const double size = target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + arc.radius;
             int count = 0;
             for (int i = 0; i < 2; ++i)
