@@ -1,10 +1,11 @@
 // Times the full damage map of the paper's Example 1 (41 x 41 ports x 6 orders x 271
 // rotations) in the paper's pattern with the reachability pre-filter on and off and with 1 and
 // 2 threads, as a tree of arcs with 1 and 2 threads, and both with bounded curvature
-// (needle.steering "bounded_curvature") on 2 threads. Each setting runs twice in the same run:
-// with the plain enumeration of every chain (SearchSettings::fastEnumeration off, the code before
-// the fast enumeration) and with the fast enumeration, in turns, whose maps must be the same bit
-// for bit. Prints the least time of each and the ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
+// (needle.steering "bounded_curvature") on 2 threads. Each setting runs three times in the same
+// run, in turns: with the plain enumeration of every chain (SearchSettings::fastEnumeration off),
+// with the fast enumeration of every rotation (SearchSettings::rotationFloors off, the code before
+// the floors) and with the default; their maps must be the same bit for bit. Prints the least
+// time of each and the ratios. Usage: map_benchmark [PROBLEM.json] [REPEATS]
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/AnalyticArcValidator.h"
@@ -33,13 +34,14 @@ namespace
         bool filter;
         unsigned threads;
         Steering steering;
-        double seconds[2]{0.0, 0.0};  // plain enumeration, fast
-        SearchResult result[2];
+        static constexpr int kRuns = 3;
+        double seconds[kRuns]{0.0, 0.0, 0.0};  // plain enumeration, fast without floors, default
+        SearchResult result[kRuns];
     };
 
-    /** The least wall time of \e repeats map computations each with the plain and the fast
-        enumeration, taken in turns so that a load on the machine weighs on both alike (the
-        least time is the one least disturbed by it). */
+    /** The least wall time of \e repeats map computations each with the plain enumeration, the
+        fast one without and with the rotations' floors, taken in turns so that a load on the
+        machine weighs on all alike (the least time is the one least disturbed by it). */
     void timeMaps(const Problem &problem, Config &config, int repeats)
     {
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
@@ -50,12 +52,15 @@ namespace
         settings.fastEnumeration = false;
         const MultiTargetSearch plain(problem.radius, problem.targets, &validator, settings);
         settings.fastEnumeration = true;
+        settings.rotationFloors = false;
+        const MultiTargetSearch unfloored(problem.radius, problem.targets, &validator, settings);
+        settings.rotationFloors = true;
         const MultiTargetSearch fast(problem.radius, problem.targets, &validator, settings);
-        const MultiTargetSearch *searches[2] = {&plain, &fast};
-        for (int k = 0; k < 2; ++k)
+        const MultiTargetSearch *searches[Config::kRuns] = {&plain, &unfloored, &fast};
+        for (int k = 0; k < Config::kRuns; ++k)
             config.seconds[k] = std::numeric_limits<double>::infinity();
         for (int r = 0; r < repeats; ++r)
-            for (int k = 0; k < 2; ++k)
+            for (int k = 0; k < Config::kRuns; ++k)
             {
                 const auto start = std::chrono::steady_clock::now();
                 config.result[k] = searches[k]->run(problem.ports);
@@ -96,27 +101,31 @@ static int run(int argc, char **argv)
                              double(problem.rotationSamples);
     std::printf("damage map of %s: %zu ports x %u rotations, %.3g first arcs; least of %d runs each\n", path.c_str(),
                 problem.ports.size(), problem.rotationSamples, firstArcs, repeats);
-    std::printf("plain: every chain enumerated (fastEnumeration off); fast: the default\n\n");
-    std::printf("  %-8s %-18s %-10s %-8s %10s %10s %9s %10s\n", "search", "steering", "pre-filter", "threads",
-                "plain s", "fast s", "speed-up", "identical");
+    std::printf("plain: every chain enumerated (fastEnumeration off); unfloored: every rotation enumerated\n"
+                "fast (rotationFloors off); fast: the default. floors: unfloored / fast; speed-up: plain / fast\n\n");
+    std::printf("  %-8s %-18s %-10s %-8s %10s %10s %10s %8s %9s %10s\n", "search", "steering", "pre-filter", "threads",
+                "plain s", "unfloored", "fast s", "floors", "speed-up", "identical");
     bool identical = true;
     for (Config &c : configs)
     {
         timeMaps(problem, c, repeats);
-        const bool same = sameBits(c.result[0], c.result[1]);
+        const bool same = sameBits(c.result[0], c.result[1]) && sameBits(c.result[0], c.result[2]);
         identical = identical && same;
-        std::printf("  %-8s %-18s %-10s %-8u %10.4f %10.4f %8.2fx %10s\n", c.tree ? "tree" : "pattern",
+        std::printf("  %-8s %-18s %-10s %-8u %10.4f %10.4f %10.4f %7.2fx %8.2fx %10s\n", c.tree ? "tree" : "pattern",
                     steeringName(c.steering), c.filter ? "on" : "off", c.threads, c.seconds[0], c.seconds[1],
-                    c.seconds[0] / c.seconds[1], same ? "yes" : "NO");
+                    c.seconds[2], c.seconds[1] / c.seconds[2], c.seconds[0] / c.seconds[2], same ? "yes" : "NO");
     }
     for (const Config &c : configs)
     {
         if (c.steering != Steering::ConstantCurvature)
             continue;
         const Config &first = c.tree ? configs[4] : configs[0];
-        identical = identical && sameBits(c.result[1], first.result[1]);
+        identical = identical && sameBits(c.result[2], first.result[2]);
     }
-    auto ratio = [&](std::size_t a, std::size_t b, int k) { return configs[a].seconds[k] / configs[b].seconds[k]; };
+    auto ratio = [&](std::size_t a, std::size_t b, int k) {
+        const int run = k == 0 ? 0 : 2;  // plain, or the default
+        return configs[a].seconds[run] / configs[b].seconds[run];
+    };
     std::printf("\nratios (same run; plain, fast):\n");
     std::printf("  pre-filter speed-up, 1 thread : %.2fx, %.2fx (off / on)\n", ratio(1, 0, 0), ratio(1, 0, 1));
     std::printf("  pre-filter speed-up, 2 threads: %.2fx, %.2fx (off / on)\n", ratio(3, 2, 0), ratio(3, 2, 1));
@@ -126,11 +135,11 @@ static int run(int argc, char **argv)
     std::printf("  bounded / constant curvature, pattern, 2 threads: %.2fx, %.2fx\n", ratio(6, 2, 0), ratio(6, 2, 1));
     std::printf("  bounded / constant curvature, tree, 2 threads   : %.2fx, %.2fx\n", ratio(7, 5, 0), ratio(7, 5, 1));
     std::printf("  maps identical (plain and fast, and within a search): %s\n", identical ? "yes" : "NO");
-    const SearchResult &pattern = configs[0].result[1], &tree = configs[4].result[1];
+    const SearchResult &pattern = configs[0].result[2], &tree = configs[4].result[2];
     if (pattern.best && tree.best)
         std::printf("  optimum tissue damage         : %.6f (pattern), %.6f (tree)\n", pattern.best->damage(),
                     tree.best->damage());
-    const SearchResult &boundedPattern = configs[6].result[1], &boundedTree = configs[7].result[1];
+    const SearchResult &boundedPattern = configs[6].result[2], &boundedTree = configs[7].result[2];
     if (boundedPattern.best && boundedTree.best)
         std::printf("  with bounded curvature        : %.6f (pattern), %.6f (tree)\n", boundedPattern.best->damage(),
                     boundedTree.best->damage());

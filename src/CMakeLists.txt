@@ -35,6 +35,7 @@ add_library(needleplan_core
   search/IndependentInsertions.cpp
   search/IntermediateWaypoints.cpp
   search/CandidateTree.cpp
+  search/ChainCostBound.cpp
   search/MultiTargetSearch.cpp
   search/OrderSearch.cpp
   search/PortSweep.cpp

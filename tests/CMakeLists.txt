@@ -37,7 +37,7 @@ needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.c
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp
   search/TreeOfArcsTest.cpp search/ClinicalLimitsTest.cpp search/OrderSearchTest.cpp
   search/IntermediateTurnsTest.cpp search/BranchAndBoundTest.cpp search/BoundedCurvatureTest.cpp
-  search/RefinementTest.cpp search/PuncturesTest.cpp search/CurvatureBoundsTest.cpp
+  search/RefinementTest.cpp search/PuncturesTest.cpp search/CurvatureBoundsTest.cpp search/ChainCostBoundTest.cpp
   search/FastEnumerationTest.cpp search/ContinuousBoundTest.cpp
   search/ExhaustiveSearchTest.cpp)
 # ArcTest checks the geometry's internal per-arc distance; BranchAndBoundTest reaches into the

@@ -173,6 +173,8 @@ namespace needleplan::detail
         {
             return !bounded() && !settings_.entryHeading && settings_.maxIntermediateTurns == 0;
         }
+        /** True if addRoots() may add \e arc as a first arc (the limits on its entry and length). */
+        bool isAllowedFirstArc(const Arc &arc) const;
         /** addRoots()' first arc of \e family at the rotation with cosine \e cosAlpha and sine
             \e sinAlpha, if addRoots() would add it, and its turning points for target \e next
             (at most two, in \e params; their number in \e count). \e endCos, \e endSin: the
@@ -288,7 +290,6 @@ namespace needleplan::detail
         bool withinInsertionLimits(const Arc &arc, double straight) const;
         /** The validator's answer on a node's arc and straight piece. */
         bool isInsertionValid(const CandidateTree::Node &node) const;
-        bool isAllowedFirstArc(const Arc &arc) const;
         /** A turn an intermediate turn may take towards a target: isUsableAim() and a forward angle. */
         bool isUsableTurn(const TurningPoint &tp) const;
         /** A turn towards a waypoint (screenedAimingTurns()) an intermediate turn may take: within

@@ -6,6 +6,7 @@
 #include "needleplan/search/PortSweep.h"
 
 #include "CandidateTree.h"
+#include "ChainCostBound.h"
 #include "OrderSearch.h"
 
 #include <algorithm>
@@ -41,6 +42,125 @@ namespace needleplan
         }
 
         constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+        /** A rotation's floor is sharp up to this (relative) above the least floor so far. */
+        constexpr double kFloorCutoffSlack = 1e-5;
+
+        using Floors = std::vector<detail::ChainCostFloor>;
+        using Floor = double detail::ChainCostFloor::*;
+
+        /** The rotations not enumerated yet, by one of their floors (then index): the least two
+            are noted as the floors come, and the rest sorted only if a third is asked for. */
+        class RotationQueue
+        {
+        public:
+            RotationQueue(const Floors &floors, Floor floor, const std::vector<char> &evaluated)
+              : floors_(floors), floor_(floor), evaluated_(evaluated)
+            {
+            }
+            /** Notes rotation \e k's floor; in increasing k. */
+            void note(std::size_t k)
+            {
+                const double value = floors_[k].*floor_;
+                if (!(value < kInfinity))
+                    return;
+                if (leastTwo_[0] < 0 || value < valueOf(leastTwo_[0]))
+                {
+                    leastTwo_[1] = leastTwo_[0];
+                    leastTwo_[0] = int(k);
+                }
+                else if (leastTwo_[1] < 0 || value < valueOf(leastTwo_[1]))
+                    leastTwo_[1] = int(k);
+            }
+            /** The least floor of the rotations left (+infinity if none has a chain). */
+            double least()
+            {
+                const int k = front();
+                return k < 0 ? kInfinity : valueOf(k);
+            }
+            /** The rotation of least floor left, or -1. */
+            int front()
+            {
+                if (!sortedAll_)
+                {
+                    for (int k : leastTwo_)
+                        if (k < 0 || !evaluated_[std::size_t(k)])
+                            return k;
+                    sortRest();
+                }
+                while (next_ < sorted_.size() && evaluated_[std::size_t(sorted_[next_])])
+                    ++next_;
+                return next_ < sorted_.size() ? sorted_[next_] : -1;
+            }
+
+        private:
+            double valueOf(int k) const
+            {
+                return floors_[std::size_t(k)].*floor_;
+            }
+            void sortRest()
+            {
+                sortedAll_ = true;
+                for (std::size_t k = 0; k < floors_.size(); ++k)
+                    if (!evaluated_[k] && floors_[k].*floor_ < kInfinity)
+                        sorted_.push_back(int(k));
+                std::stable_sort(sorted_.begin(), sorted_.end(),
+                                 [this](int a, int b) { return valueOf(a) < valueOf(b); });
+            }
+
+            const Floors &floors_;
+            Floor floor_;
+            const std::vector<char> &evaluated_;
+            std::array<int, 2> leastTwo_{-1, -1};
+            bool sortedAll_{false};
+            std::vector<int> sorted_;
+            std::size_t next_{0};
+        };
+
+        /** A chain's last arc in bestChainsFast()'s ranking. */
+        struct RankedArc
+        {
+            detail::ChainGrowth::LastArc arc;
+            int rotation;       // index into the rotations
+            int parent;         // place of the parent (the chain up to the last target but one) in it
+            int place;          // among that parent's last arcs
+            signed char valid;  // -1 not checked yet
+        };
+
+        /** The enumeration's rank: by cost, then by place in the enumeration. */
+        bool ranksBefore(const RankedArc &a, const RankedArc &b)
+        {
+            if (a.arc.cost != b.arc.cost)
+                return a.arc.cost < b.arc.cost;
+            if (a.rotation != b.rotation)
+                return a.rotation < b.rotation;
+            return a.parent < b.parent || (a.parent == b.parent && a.place < b.place);
+        }
+
+        /** The floors (ChainCostBound) of \e family's first arcs at each rotation (cosines and
+            sines by \e cosOf and \e sinOf) that \e growth allows; +infinity where none is. Each
+            floor is sharp only below the least so far, and a little above it so that the chain
+            that wins is sure to lie below. */
+        template <class CosOf, class SinOf>
+        void floorRotations(const detail::ChainGrowth &growth, const FirstArcFamily &family,
+                            const std::vector<int> &order, CosOf cosOf, SinOf sinOf, Floors &floors)
+        {
+            const detail::ChainCostBound bound(growth.radius(), growth.targets(), growth.settings().treeOfArcs);
+            const double endCos = std::cos(family.arcAngle()), endSin = std::sin(family.arcAngle());
+            detail::ChainCostFloor cutoff{kInfinity, kInfinity};
+            for (std::size_t k = 0; k < floors.size(); ++k)
+            {
+                floors[k] = {kInfinity, kInfinity};
+                const Arc arc = family.arcAt(cosOf(k), sinOf(k));
+                if (!growth.isAllowedFirstArc(arc))
+                    continue;
+                floors[k] = bound.floorFrom(arc, endCos, endSin, order, cutoff);
+                if (!(floors[k].any >= 0.0 && floors[k].pattern >= 0.0))
+                    floors[k] = {0.0, 0.0};  // not bounded: enumerated first
+                cutoff.any = std::min(cutoff.any, floors[k].any * (1.0 + kFloorCutoffSlack));
+                cutoff.pattern = std::min(cutoff.pattern, floors[k].pattern * (1.0 + kFloorCutoffSlack));
+            }
+        }
 
         int orderIndex(const std::vector<std::vector<int>> &orders, const std::vector<int> &order)
         {
@@ -232,28 +352,27 @@ namespace needleplan
         // bestChainsOver() ranks every chain by (cost, place in the enumeration) and takes the
         // first valid one. Here the chains up to the last target are built as there (by the
         // streamlined kernels, the same nodes), the last arcs only costed, and the ranking is
-        // by (cost, parent's place, place among the parent's arcs): the enumeration's order. A
-        // first arc without a chain to the end leaves nothing behind.
+        // by (cost, rotation, parent's place, place among the parent's arcs): the enumeration's
+        // order. A first arc without a chain to the end leaves nothing behind. The rotations
+        // are enumerated in order of a floor on their chains' costs (ChainCostBound), and only
+        // until the first valid chain in rank order costs less than every floor left: none left
+        // can then rank before it.
         using LastArc = detail::ChainGrowth::LastArc;
-        struct Ranked
-        {
-            LastArc arc;
-            int parent;  // place of the parent (the chain up to the last target but one)
-            int place;   // among that parent's last arcs
-        };
         // Reused across calls: no allocation once the first ports have sized them.
         struct Scratch
         {
             detail::CandidateTree tree;
             std::vector<int> stack;
             std::vector<LastArc> arcs;
-            std::vector<Ranked> ranked;
+            std::vector<RankedArc> ranked;
+            std::vector<detail::ChainCostFloor> floors;
+            std::vector<char> evaluated;
         };
         thread_local Scratch scratch;
         detail::CandidateTree &tree = scratch.tree;
         std::vector<int> &stack = scratch.stack;
         std::vector<LastArc> &arcs = scratch.arcs;
-        std::vector<Ranked> &ranked = scratch.ranked;
+        std::vector<RankedArc> &ranked = scratch.ranked;
         tree.truncate(0);
         stack.clear();
         ranked.clear();
@@ -267,18 +386,41 @@ namespace needleplan
             return {};
         const bool cached = &rotations == &rotations_;
         const double endCos = std::cos(family.arcAngle()), endSin = std::sin(family.arcAngle());
-        int parents = 0;
+        const std::size_t count = rotations.size();
+        auto cosOf = [&](std::size_t k) { return cached ? rotationCos_[k] : std::cos(rotations[k]); };
+        auto sinOf = [&](std::size_t k) { return cached ? rotationSin_[k] : std::sin(rotations[k]); };
+
+        // Floors first. Beyond the targets they are sharp on they would cost more than they
+        // save: every rotation then has floor 0 and is enumerated in turn.
+        std::vector<detail::ChainCostFloor> &floors = scratch.floors;
+        floors.resize(count);
+        const bool sharp = settings_.rotationFloors && order.size() <= detail::ChainCostBound::kSharpTargets;
+        if (sharp)
+            floorRotations(growth, family, order, cosOf, sinOf, floors);
+        else
+            floors.assign(count, {0.0, 0.0});
+        std::vector<char> &evaluated = scratch.evaluated;
+        evaluated.assign(count, 0);
+        RotationQueue anyQueue(floors, &detail::ChainCostFloor::any, evaluated);
+        RotationQueue patternQueue(floors, &detail::ChainCostFloor::pattern, evaluated);
+        for (std::size_t k = 0; k < count; ++k)
+        {
+            anyQueue.note(k);
+            if (settings_.alsoPattern)
+                patternQueue.note(k);
+        }
         // Depth-first as grow(), down to the chains that reach all targets but the last; a root
         // comes with its turning points for the second target.
         std::array<double, 2> rootParams{};
         std::size_t rootCount = 0;
+        int parents = 0, rotation = 0;
         auto descend = [&](auto &self, int node, std::size_t depth) -> void {
             if (depth + 2 == order.size())
             {
                 arcs.clear();
                 growth.lastArcs(tree, node, last, arcs);
                 for (std::size_t a = 0; a < arcs.size(); ++a)
-                    ranked.push_back({arcs[a], parents, int(a)});
+                    ranked.push_back({arcs[a], rotation, parents, int(a), -1});
                 ++parents;
                 return;
             }
@@ -294,43 +436,81 @@ namespace needleplan
         };
         detail::CandidateTree::Node root;
         detail::CandidateTree::Ends rootEnds;
-        for (std::size_t k = 0; k < rotations.size(); ++k)
-        {
-            const double alpha = rotations[k];
-            const double c = cached ? rotationCos_[k] : std::cos(alpha);
-            const double s = cached ? rotationSin_[k] : std::sin(alpha);
-            if (!growth.familyRoot(family, order[0], alpha, c, s, endCos, endSin, order[1], root, rootEnds,
-                                   rootParams, rootCount) ||
+        auto evaluate = [&](std::size_t k) {
+            evaluated[k] = 1;
+            if (!growth.familyRoot(family, order[0], rotations[k], cosOf(k), sinOf(k), endCos, endSin, order[1], root,
+                                   rootEnds, rootParams, rootCount) ||
                 rootCount == 0)
-                continue;  // with no turning point for the second target no chain goes on
+                return;  // with no turning point for the second target no chain goes on
             const std::size_t mark = tree.nodes.size(), before = ranked.size();
+            parents = 0;
+            rotation = int(k);
             descend(descend, tree.add(root, rootEnds), 0);
             if (ranked.size() == before)
                 tree.truncate(mark);  // no chain reaches the last target: nothing refers to these
-        }
-
-        std::sort(ranked.begin(), ranked.end(), [](const Ranked &a, const Ranked &b) {
-            return a.arc.cost < b.arc.cost ||
-                   (a.arc.cost == b.arc.cost && (a.parent < b.parent || (a.parent == b.parent && a.place < b.place)));
-        });
-        // As bestChainsOver(): the first valid chain in rank order wins.
+        };
+        if (!sharp)
+            for (std::size_t k = 0; k < count; ++k)
+                evaluate(k);  // all at once, in turn
+        std::size_t sorted = 0, batch = 1;
         BestChains found;
-        for (Ranked &leaf : ranked)
+        for (;;)
         {
-            const bool pattern = !found.pattern && leaf.arc.pattern;
-            if ((found.best && !pattern) ||
-                (settings_.limits.maxSpins && leaf.arc.spins > *settings_.limits.maxSpins))
-                continue;
-            const int node = growth.addLastArc(tree, leaf.arc, last);
-            if (!growth.isChainValid(tree, node))
-                continue;
-            growth.completeSpins(tree, node);
-            if (!found.best)
-                found.best = tree.chainOf(node, port);
-            if (pattern && settings_.alsoPattern)
-                found.pattern = tree.chainOf(node, port);
-            if (found.pattern || !settings_.alsoPattern)
+            std::sort(ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), ranksBefore);
+            std::inplace_merge(ranked.begin(), ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), ranksBefore);
+            sorted = ranked.size();
+            const double anyLeft = anyQueue.least();
+            const double patternLeft = settings_.alsoPattern ? patternQueue.least() : kInfinity;
+            // As bestChainsOver(): the first valid chain in rank order wins, once nothing left
+            // to enumerate may rank before it.
+            double undecided = kInfinity;
+            for (RankedArc &leaf : ranked)
+            {
+                const bool forBest = !found.best;
+                const bool forPattern = settings_.alsoPattern && !found.pattern && leaf.arc.pattern;
+                if (!forBest && !(settings_.alsoPattern && !found.pattern))
+                    break;
+                if ((!forBest && !forPattern) ||
+                    (settings_.limits.maxSpins && leaf.arc.spins > *settings_.limits.maxSpins))
+                    continue;
+                if (!(leaf.arc.cost < (forBest ? anyLeft : patternLeft)))
+                {
+                    undecided = leaf.arc.cost;
+                    break;
+                }
+                if (leaf.valid < 0)
+                {
+                    const int node = growth.addLastArc(tree, leaf.arc, last);
+                    leaf.valid = growth.isChainValid(tree, node) ? 1 : 0;
+                    if (leaf.valid)
+                        growth.completeSpins(tree, node);
+                }
+                if (!leaf.valid)
+                    continue;
+                const int node = leaf.arc.added;
+                if (forBest)
+                    found.best = tree.chainOf(node, port);
+                if (forPattern)
+                    found.pattern = tree.chainOf(node, port);
+            }
+            // Done once each answer is found or nothing left can give it one.
+            const bool bestDone = found.best || anyLeft == kInfinity;
+            const bool patternDone = !settings_.alsoPattern || found.pattern || patternLeft == kInfinity;
+            if (bestDone && patternDone)
                 break;
+            // Enumerate every rotation that may rank before the leaf left undecided, or (none
+            // was) the next few by floor, more each time.
+            RotationQueue &queue = found.best ? patternQueue : anyQueue;
+            for (std::size_t taken = 0;; ++taken)
+            {
+                const double least = queue.least();
+                const bool enough = undecided < kInfinity ? !(least <= undecided) : taken == batch;
+                if (least == kInfinity || (taken > 0 && enough))
+                    break;
+                evaluate(std::size_t(queue.front()));
+            }
+            if (undecided == kInfinity)
+                batch *= 2;
         }
         return found;
     }

@@ -83,6 +83,38 @@ TEST(FastEnumeration, ExampleOneMapsAreThePlainEnumerationsBitForBit)
     expectSameMaps(coarser, settings, "tree of arcs without the pre-filter");
 }
 
+TEST(FastEnumeration, ChainsBlockedWhereTheyWouldWinGiveThePlainEnumerationsNextBitForBit)
+{
+    // Spheres on Example 1's best chain (the middle of each of its arcs) block it and
+    // its neighbours at many ports: the fast enumeration, which enumerates rotations by their
+    // floors only until the first valid chain in rank order is certain, must then go on to
+    // the very chain the plain enumeration takes.
+    Problem problem = readProblemFile(examplePath("paper_example1.json"));
+    problem.ports.nx = problem.ports.ny = 9;
+    SearchSettings settings = searchSettingsFor(problem, 2);
+    settings.alsoPattern = true;
+    const AnalyticArcValidator free(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+    const SearchResult unblocked =
+        MultiTargetSearch(problem.radius, problem.targets, &free, settings).run(problem.ports);
+    ASSERT_TRUE(unblocked.best);
+    problem.spheres.clear();
+    for (const ChainArc &piece : unblocked.best->arcs)
+        problem.spheres.push_back({piece.arc.pointAt(0.5 * piece.arc.angle), 0.06});
+    for (bool tree : {false, true})
+    {
+        settings.treeOfArcs = tree;
+        expectSameMaps(problem, settings, tree ? "blocked, tree" : "blocked, pattern");
+    }
+    // The spheres do block the chains that would win: dearer plans at some ports, none at others.
+    const AnalyticArcValidator blocked(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+    const SearchResult detour =
+        MultiTargetSearch(problem.radius, problem.targets, &blocked, settings).run(problem.ports);
+    std::size_t dearer = 0;
+    for (std::size_t p = 0; p < detour.maps.minimum.size(); ++p)
+        dearer += std::isfinite(detour.maps.minimum[p]) && detour.maps.minimum[p] > unblocked.maps.minimum[p] ? 1 : 0;
+    EXPECT_GT(dearer, 10u) << dearer;
+}
+
 TEST(FastEnumeration, ExampleOneBoundedCurvatureIsUntouched)
 {
     Problem problem = readProblemFile(examplePath("paper_example1.json"));
