@@ -19,8 +19,8 @@ namespace needleplan::detail
         /** The enumeration keeps a root up to 1e-12 (radians) past either end of its arc. */
         constexpr double kLeastMargin = 1e-9;
         /** A frame worse than this (relative) is not grown further: its chains are bounded by
-            their cost so far. */
-        constexpr double kWorstFrameError = 1e-7;
+            their cost so far (the error estimates are first order, good far beyond it). */
+        constexpr double kWorstFrameError = 1e-5;
         /** A chain's arcs miss their targets by up to 1e-10 R (limit::kTurningPointResidual),
             which shortens an arc of chord D by less than this fraction of it. */
         constexpr double kResidualShave = 1e-9;

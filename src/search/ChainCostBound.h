@@ -31,9 +31,13 @@ namespace needleplan::detail
     {
     public:
         /** The floor is sharp (within ~1e-5 of the best chain, ChainCostBoundTest) on orders of
-            up to this many targets. Deeper, the frames built from rough roots lose too many
-            digits to be trusted, and their chains are bounded by their cost so far. */
+            up to this many targets. Deeper, the frames built from rough roots lose digits: the
+            floor is looser, and chains whose frames cannot be trusted at all are bounded by
+            their cost so far. */
         static constexpr std::size_t kSharpTargets = 3;
+        /** Orders of up to this many targets are worth a floor (measured: 1.3x on four targets,
+            1.0x to 1.2x on five); on longer ones it would cost more than it saves. */
+        static constexpr std::size_t kFlooredTargets = 5;
 
         /** \e treeOfArcs as SearchSettings::treeOfArcs: later arcs may start on earlier arcs. */
         ChainCostBound(double radius, const std::vector<Eigen::Vector3d> &targets, bool treeOfArcs);

@@ -390,12 +390,12 @@ namespace needleplan
         auto cosOf = [&](std::size_t k) { return cached ? rotationCos_[k] : std::cos(rotations[k]); };
         auto sinOf = [&](std::size_t k) { return cached ? rotationSin_[k] : std::sin(rotations[k]); };
 
-        // Floors first. Beyond the targets they are sharp on they would cost more than they
-        // save: every rotation then has floor 0 and is enumerated in turn.
+        // Floors first. On long orders they would cost more than they save: every rotation
+        // then has floor 0 and is enumerated in turn.
         std::vector<detail::ChainCostFloor> &floors = scratch.floors;
         floors.resize(count);
-        const bool sharp = settings_.rotationFloors && order.size() <= detail::ChainCostBound::kSharpTargets;
-        if (sharp)
+        const bool floored = settings_.rotationFloors && order.size() <= detail::ChainCostBound::kFlooredTargets;
+        if (floored)
             floorRotations(growth, family, order, cosOf, sinOf, floors);
         else
             floors.assign(count, {0.0, 0.0});
@@ -449,7 +449,7 @@ namespace needleplan
             if (ranked.size() == before)
                 tree.truncate(mark);  // no chain reaches the last target: nothing refers to these
         };
-        if (!sharp)
+        if (!floored)
             for (std::size_t k = 0; k < count; ++k)
                 evaluate(k);  // all at once, in turn
         std::size_t sorted = 0, batch = 1;

@@ -53,14 +53,14 @@ namespace
 
     struct Tally
     {
-        std::size_t chains{0}, sharp{0}, ruledOut{0}, empty{0};
+        std::size_t chains{0}, sharpChecked{0}, sharp{0}, ruledOut{0}, empty{0};
     };
 
     /** Every order and rotation of \e problem's ports: the floors (and, cut off just above the
         best, the floors with a cut-off) are never above the best chain; tallied, how often they
         are within 1e-5 of it (on orders it is sharp on) and how often a rotation without chains
         is ruled out. */
-    Tally checkProblem(const Problem &problem, unsigned rotations, const std::string &what)
+    Tally checkProblem(const Problem &problem, unsigned rotations, const std::string &what, int orderStride = 1)
     {
         SCOPED_TRACE(what);
         Tally tally;
@@ -68,8 +68,9 @@ namespace
         std::iota(order.begin(), order.end(), 0);
         const detail::ChainCostBound treeBound(problem.radius, problem.targets, true);
         const detail::ChainCostBound patternBound(problem.radius, problem.targets, false);
+        int permutation = 0;
         do
-            for (std::size_t p = 0; p < problem.ports.size(); ++p)
+            for (std::size_t p = 0; p < problem.ports.size() && permutation % orderStride == 0; ++p)
                 for (unsigned k = 0; k < rotations; ++k)
                 {
                     const Eigen::Vector3d port = problem.ports.port(p);
@@ -91,9 +92,10 @@ namespace
                         tally.ruledOut += floor.any == kInfinity ? 1 : 0;
                         continue;
                     }
+                    ++tally.chains;
                     if (order.size() <= detail::ChainCostBound::kSharpTargets)
                     {
-                        ++tally.chains;
+                        ++tally.sharpChecked;
                         tally.sharp += floor.any >= tree * (1.0 - 1e-5) ? 1 : 0;
                     }
                     // With a cut-off a little above the best, the floor stays at or below it
@@ -104,7 +106,7 @@ namespace
                     EXPECT_LE(cutFloor.any, tree);
                     EXPECT_GE(cutFloor.any, std::min(cut, floor.any));
                 }
-        while (std::next_permutation(order.begin(), order.end()));
+        while (++permutation, std::next_permutation(order.begin(), order.end()));
         return tally;
     }
 }  // namespace
@@ -120,14 +122,23 @@ TEST(ChainCostBound, NeverAboveTheBestChainOfItsRotationAndSharpBelowIt)
             const Tally tally =
                 checkProblem(problem, rotations, "seed " + std::to_string(seed) + ", " + std::to_string(targets));
             total.chains += tally.chains;
+            total.sharpChecked += tally.sharpChecked;
             total.sharp += tally.sharp;
             total.empty += tally.empty;
             total.ruledOut += tally.ruledOut;
         }
     // Sharp: a floor of 0 everywhere would pass the checks above, not this.
-    ASSERT_GT(total.chains, 1000u);
-    EXPECT_GT(double(total.sharp), 0.95 * double(total.chains));
+    ASSERT_GT(total.sharpChecked, 1000u);
+    EXPECT_GT(double(total.sharp), 0.95 * double(total.sharpChecked));
     EXPECT_GT(double(total.ruledOut), 0.5 * double(total.empty));
+}
+
+TEST(ChainCostBound, NeverAboveTheBestChainOnFiveTargets)
+{
+    // The longest orders floored (kFlooredTargets): looser there, never above.
+    const Problem problem = randomProblem(testing_support::seededSpec(4, 5, 0, 3, 13));
+    const Tally tally = checkProblem(problem, 13, "five targets", 5);
+    EXPECT_GT(tally.chains, 100u) << tally.chains << " of " << tally.chains + tally.empty;
 }
 
 TEST(ChainCostBound, ExampleOneAtTheSamePortsAsTheMap)
@@ -137,7 +148,7 @@ TEST(ChainCostBound, ExampleOneAtTheSamePortsAsTheMap)
     problem.targets = {{0.3, 0.65, 1.5}, {0.4, 0.3, 1.4}, {0.1, 0.5, 1.6}};
     problem.ports = PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 6, 6};
     const Tally tally = checkProblem(problem, 45, "Example 1");
-    EXPECT_GT(double(tally.sharp), 0.95 * double(tally.chains));
+    EXPECT_GT(double(tally.sharp), 0.95 * double(tally.sharpChecked));
 }
 
 TEST(ChainCostBound, DegenerateTargetsGetAFloorNoHigherThanTheirChains)

@@ -151,6 +151,25 @@ TEST(FastEnumeration, RandomProblemsMapsAreThePlainEnumerationsBitForBit)
                     }
 }
 
+TEST(FastEnumeration, FiveTargetsMapsAreThePlainEnumerationsBitForBit)
+{
+    // The longest orders the rotations' floors are used on (ChainCostBound::kFlooredTargets).
+    for (std::uint64_t seed = 1; seed <= 2; ++seed)
+        for (std::size_t spheres : {std::size_t(0), std::size_t(4)})
+            for (bool tree : {false, true})
+            {
+                Problem problem = smallRandomProblem(seed, 5, spheres);
+                problem.ports.nx = problem.ports.ny = 3;
+                SearchSettings settings = searchSettingsFor(problem, 2);
+                settings.orderSearch = OrderSearch::Exhaustive;
+                settings.treeOfArcs = tree;
+                settings.alsoPattern = tree;
+                expectSameMaps(problem, settings,
+                               "seed " + std::to_string(seed) + ", " + std::to_string(spheres) + " spheres" +
+                                   (tree ? ", tree" : ", pattern"));
+            }
+}
+
 TEST(FastEnumeration, ClinicalLimitsAndOneTargetAreThePlainEnumerationsBitForBit)
 {
     std::size_t feasible = 0, ports = 0;

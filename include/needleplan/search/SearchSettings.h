@@ -105,7 +105,7 @@ namespace needleplan
             heading and no intermediate turns (by the beam search and branch and bound too, to
             grow their chains); elsewhere the plain enumeration runs. */
         bool fastEnumeration{true};
-        /** \brief With the fast enumeration, on orders of up to three targets: bound each first
+        /** \brief With the fast enumeration, on orders of up to five targets: bound each first
             arc's chains from below first (without inverse trigonometry, ChainCostBound), then
             enumerate the rotations in order of that floor, only until the first valid chain in
             rank order costs less than every floor left. The same results, bit for bit; off only
