@@ -390,11 +390,12 @@ namespace needleplan
         auto cosOf = [&](std::size_t k) { return cached ? rotationCos_[k] : std::cos(rotations[k]); };
         auto sinOf = [&](std::size_t k) { return cached ? rotationSin_[k] : std::sin(rotations[k]); };
 
-        // Floors first. On long orders they would cost more than they save: every rotation
-        // then has floor 0 and is enumerated in turn.
+        // Floors first. On long orders, or with a single rotation (the refinement's), they
+        // would cost more than they save: every rotation then has floor 0 and is enumerated.
         std::vector<detail::ChainCostFloor> &floors = scratch.floors;
         floors.resize(count);
-        const bool floored = settings_.rotationFloors && order.size() <= detail::ChainCostBound::kFlooredTargets;
+        const bool floored =
+            settings_.rotationFloors && order.size() <= detail::ChainCostBound::kFlooredTargets && count > 1;
         if (floored)
             floorRotations(growth, family, order, cosOf, sinOf, floors);
         else
