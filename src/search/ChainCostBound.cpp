@@ -24,6 +24,9 @@ namespace needleplan::detail
         /** A chain's arcs miss their targets by up to 1e-10 R (limit::kTurningPointResidual),
             which shortens an arc of chord D by less than this fraction of it. */
         constexpr double kResidualShave = 1e-9;
+        /** The enumeration moves a root by up to 1e-12 (radians) onto its arc's ends, which
+            moves D^2 = K - 2 R rho cos u by up to this fraction of K (2 R rho <= K). */
+        constexpr double kEndClampShave = 1e-12;
         /** 1/6 (a product is cheaper than a division; the shave above dwarfs its rounding). */
         constexpr double kSixth = 1.0 / 6.0;
     }  // namespace
@@ -169,7 +172,8 @@ namespace needleplan::detail
         // D^2 = K - 2 R rho cos u = K - A0 / (2 (K - 2R^2)), shaved by its error.
         const double inverse = 1.0 / (2.0 * (k - 2.0 * r * r));
         const double chordError = form.error * std::abs(inverse) + 4.0 * (arc.error + kRoundOff) * k;
-        const double chord2 = std::isfinite(inverse) ? k - form.a0 * inverse - kSafety * chordError : 0.0;
+        const double chord2 =
+            std::isfinite(inverse) ? k - form.a0 * inverse - kSafety * chordError - kEndClampShave * k : 0.0;
         const double sine = std::sqrt(std::max(0.0, chord2)) * halfInverseRadius_ * (1.0 - kResidualShave);
         form.chordSine = std::min(1.0, sine);
         return form;
@@ -216,8 +220,9 @@ namespace needleplan::detail
         const Eigen::Vector3d across = d - a * heading;
         const double b = across.norm();
         const double scale = d.norm() + r;
-        // The point and heading are off by about pointError (of scale), the new frame by that
-        // over the target's distance from the heading line.
+        // The point and heading are off by about pointError (of scale), the new frame by some
+        // times that over the target's distance from the heading line (across / b, and the
+        // centre R across / b from the point).
         const double pointError = 4.0 * (directionError + arc.error + kRoundOff);
         if (a < -kSafety * pointError * scale)
         {
@@ -226,7 +231,7 @@ namespace needleplan::detail
         }
         if (!(b > 0.0))
             return false;
-        child.error = 4.0 * pointError * scale / b;
+        child.error = 8.0 * pointError * scale / b;
         if (!(child.error < kWorstFrameError))
             return false;
         const Eigen::Vector3d m = across / b;

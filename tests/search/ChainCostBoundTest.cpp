@@ -133,6 +133,25 @@ TEST(ChainCostBound, NeverAboveTheBestChainOfItsRotationAndSharpBelowIt)
     EXPECT_GT(double(total.ruledOut), 0.5 * double(total.empty));
 }
 
+TEST(ChainCostBound, NeverAboveTheBestChainForTighterAndLooserNeedles)
+{
+    // A tighter needle turns its arcs towards half circles and its targets towards double
+    // roots; a looser one leaves many first arcs without a turning point.
+    for (double radius : {0.8, 1.0, 3.0})
+    {
+        std::size_t chains = 0;
+        for (std::uint64_t seed = 11; seed <= 12; ++seed)
+        {
+            RandomProblemSpec spec = testing_support::seededSpec(seed, 3, 0, 3, 31);
+            spec.radius = radius;
+            chains += checkProblem(randomProblem(spec), 31, "R " + std::to_string(radius) + ", seed " +
+                                                                std::to_string(seed))
+                          .chains;
+        }
+        EXPECT_GT(chains, 100u) << "R " << radius;
+    }
+}
+
 TEST(ChainCostBound, NeverAboveTheBestChainOnFiveTargets)
 {
     // The longest orders floored (kFlooredTargets): looser there, never above.
