@@ -41,7 +41,8 @@ namespace needleplan::detail
 
     struct ChainCostBound::ClosedForm
     {
-        double x, y, rho, a0, b0, error;
+        double x, y, rho, a0, b0, k;
+        double error;  // of A0 and B0
         double chordSine;   // floor on sin(theta / 2) of the arc from either root to the target
         bool mayHaveRoots;  // false: surely none
     };
@@ -159,7 +160,9 @@ namespace needleplan::detail
         const double rho2 = form.x * form.x + form.y * form.y;
         const double k = rel.squaredNorm() + r * r;
         form.a0 = k * (k - 4.0 * r * r) + 4.0 * r * r * rho2;
-        // A0 and B0 are off by about this: the frame's error, and round-off, on terms of K^2.
+        // x, y and |T - C| are off by about (error + round-off) sqrt(K); A0 and B0 by that on
+        // terms of K^2.
+        form.k = k;
         form.error = 16.0 * (arc.error + kRoundOff) * k * k;
         // |A0| > |B0| + margin, squared: no square root where there is no root.
         const double excess = std::abs(form.a0) - kSafety * form.error;
@@ -189,7 +192,9 @@ namespace needleplan::detail
         const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
         // cos u is off by about cosineError, the roots' directions by that over sin(delta).
         const double cosineError = form.error * 2.0 / std::abs(form.b0);
-        roots.directionError = (cosineError + kRoundOff) / sd + 4.0 * arc.error;
+        // ... and by the coordinates' error over rho, through the direction psi of (x, y).
+        const double coordinateError = 2.0 * (arc.error + kRoundOff) * std::sqrt(form.k);
+        roots.directionError = (cosineError + kRoundOff) / sd + coordinateError / form.rho + 4.0 * arc.error;
         const double margin = kLeastMargin + kSafety * (roots.directionError + arc.endError);
         if (!(margin < 0.1))
             return roots;  // the directions are not good enough to tell which root is on the arc
