@@ -65,6 +65,27 @@ namespace
     {
         return randomProblem(testing_support::seededSpec(seed, targets, spheres, 5, 61));
     }
+
+    /** Calls check(problem, settings, what) on 3 x 3 ports of the random problems of \e targets
+        targets, seeds 1 and 2, with no and with four spheres, in the pattern and as a tree of
+        arcs (the pattern's best chain asked for too). */
+    template <class Check>
+    void forSmallVariants(std::size_t targets, Check check)
+    {
+        for (std::uint64_t seed = 1; seed <= 2; ++seed)
+            for (std::size_t spheres : {std::size_t(0), std::size_t(4)})
+                for (bool tree : {false, true})
+                {
+                    Problem problem = smallRandomProblem(seed, targets, spheres);
+                    problem.ports.nx = problem.ports.ny = 3;
+                    SearchSettings settings = searchSettingsFor(problem, 2);
+                    settings.treeOfArcs = tree;
+                    settings.alsoPattern = tree;
+                    check(problem, settings,
+                          "seed " + std::to_string(seed) + ", " + std::to_string(spheres) + " spheres" +
+                              (tree ? ", tree" : ", pattern"));
+                }
+    }
 }  // namespace
 
 TEST(FastEnumeration, ExampleOneMapsAreThePlainEnumerationsBitForBit)
@@ -154,20 +175,10 @@ TEST(FastEnumeration, RandomProblemsMapsAreThePlainEnumerationsBitForBit)
 TEST(FastEnumeration, FiveTargetsMapsAreThePlainEnumerationsBitForBit)
 {
     // The longest orders the rotations' floors are used on (ChainCostBound::kFlooredTargets).
-    for (std::uint64_t seed = 1; seed <= 2; ++seed)
-        for (std::size_t spheres : {std::size_t(0), std::size_t(4)})
-            for (bool tree : {false, true})
-            {
-                Problem problem = smallRandomProblem(seed, 5, spheres);
-                problem.ports.nx = problem.ports.ny = 3;
-                SearchSettings settings = searchSettingsFor(problem, 2);
-                settings.orderSearch = OrderSearch::Exhaustive;
-                settings.treeOfArcs = tree;
-                settings.alsoPattern = tree;
-                expectSameMaps(problem, settings,
-                               "seed " + std::to_string(seed) + ", " + std::to_string(spheres) + " spheres" +
-                                   (tree ? ", tree" : ", pattern"));
-            }
+    forSmallVariants(5, [](const Problem &problem, SearchSettings settings, const std::string &what) {
+        settings.orderSearch = OrderSearch::Exhaustive;
+        expectSameMaps(problem, settings, what);
+    });
 }
 
 TEST(FastEnumeration, ClinicalLimitsAndOneTargetAreThePlainEnumerationsBitForBit)
@@ -201,23 +212,13 @@ TEST(FastEnumeration, BeamAndBranchAndBoundGrowTheSameChainsBitForBit)
 {
     // Both grow their chains by the streamlined kernels too (spins completed before a chain is
     // returned): the beam's and the exact search's plans and maps are the plain ones'.
-    for (std::uint64_t seed = 1; seed <= 2; ++seed)
-        for (std::size_t spheres : {std::size_t(0), std::size_t(4)})
-            for (bool tree : {false, true})
-            {
-                Problem problem = smallRandomProblem(seed, 7, spheres);
-                problem.ports.nx = problem.ports.ny = 3;
-                SearchSettings settings = searchSettingsFor(problem, 2);
-                settings.treeOfArcs = tree;
-                settings.alsoPattern = tree;
-                const std::string what = "seed " + std::to_string(seed) + ", " + std::to_string(spheres) +
-                                         " spheres" + (tree ? ", tree" : ", pattern");
-                settings.orderSearch = OrderSearch::Beam;
-                settings.beamWidth = 64;
-                expectSameMaps(problem, settings, "beam, " + what);
-                Problem fewer = smallRandomProblem(seed, 5, spheres);
-                fewer.ports.nx = fewer.ports.ny = 3;
-                settings.orderSearch = OrderSearch::BranchAndBound;
-                expectSameMaps(fewer, settings, "branch and bound, " + what);
-            }
+    forSmallVariants(7, [](const Problem &problem, SearchSettings settings, const std::string &what) {
+        settings.orderSearch = OrderSearch::Beam;
+        settings.beamWidth = 64;
+        expectSameMaps(problem, settings, "beam, " + what);
+    });
+    forSmallVariants(5, [](const Problem &problem, SearchSettings settings, const std::string &what) {
+        settings.orderSearch = OrderSearch::BranchAndBound;
+        expectSameMaps(problem, settings, "branch and bound, " + what);
+    });
 }
