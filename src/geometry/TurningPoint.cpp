@@ -172,9 +172,9 @@ namespace needleplan
             }
 
             /** The end direction is known well enough for the screen. */
-            bool endKnownFor(const Arc &arc, double endCos)
+            bool endKnownFor(double angle, double endCos)
             {
-                return endCos == endCos && arc.angle < kPi - 1e-3;
+                return endCos == endCos && angle < kPi - 1e-3;
             }
 
             /** The closed form's quantities in the arc's frame (candidates()). */
@@ -194,19 +194,16 @@ namespace needleplan
                 return {rho, a0, b0, k * k};
             }
 
-            /** The turning-point candidates, by the closed form; with \e screen, targets whose
-                roots lie off the arc by far more than round-off are ruled out first, without
-                acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN); with
-                \e forwardOnly, the root psi + delta is left out where it surely turns backward
-                (surelyBackward): no search takes a new arc of forward angle pi or more. */
-            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s,
-                                   bool screen, bool filter, double endCos, double endSin, bool forwardOnly)
+            /** candidates()' first part, all that does not depend on the arc's angle. */
+            CircleRoots circleRoots(const Arc &arc, const Eigen::Vector3d &target, bool screen, bool filter,
+                                    bool forwardOnly)
             {
                 // In the arc's frame, with T - C = (x, y, z), rho = |(x, y)|, psi = atan2(y, x)
                 // and u = s - psi: a = -rho sin u and |D|^2 = K - 2 R rho cos u with
                 // K = |T - C|^2 + R^2. g = 0  <=>  |D|^2 = 2 R b  <=>  |D|^4 = 4 R^2 (|D|^2 - a^2),
                 // which reduces to A0 - B0 cos u = 0, A0 = K (K - 4 R^2) + 4 R^2 rho^2,
                 // B0 = 4 R rho (K - 2 R^2).
+                CircleRoots roots;
                 const double r = arc.radius;
                 const Eigen::Vector3d rel = target - arc.center;
                 const double x = rel.dot(arc.e1);
@@ -217,69 +214,106 @@ namespace needleplan
                     const double slack = 4.0 * (1e-12 * r) * r;
                     const double lhs = rel.squaredNorm() - 3.0 * r * r - slack;
                     if (!(lhs <= 0.0 || lhs * lhs <= 4.0 * r * r * (x * x + y * y)))
-                        return 0;
+                        return roots;
                 }
                 const ClosedForm form = closedForm(r, rel, x, y);
-                // Plain copies: a lambda below uses rho (C++17 lambdas cannot capture bindings).
                 const double rho = form.rho, a0 = form.a0, b0 = form.b0, scale = form.scale;
-
-                std::size_t count = 0;
                 if (std::abs(b0) <= kCoefficientTolerance * scale)
                 {
                     // g does not depend on s: either no point works or (target on this very
                     // circle) every point does; then only the ends are reported.
                     if (std::abs(a0) <= kCoefficientTolerance * scale)
-                    {
-                        s[count++] = 0.0;
-                        if (arc.angle > 0.0)
-                            s[count++] = arc.angle;
-                    }
-                    return count;
+                        roots.kind = CircleRoots::Kind::everyPoint;
+                    return roots;
                 }
                 // Screened: a clear miss needs no division (it would give |cosU| > 1.0099).
                 if (screen && std::abs(a0) > 1.01 * std::abs(b0))
-                    return 0;
+                    return roots;
                 const double cosU = a0 / b0;
                 if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
-                    return 0;
+                    return roots;
                 const double c = std::clamp(cosU, -1.0, 1.0);
                 const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));  // sin(delta)
-                // Asked only where the backward root would otherwise be kept: rarely, for arcs
-                // that turn less than half a circle towards targets ahead.
-                auto dropBackward = [&] {
-                    return forwardOnly &&
-                           surelyBackward(sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);
-                };
-                if (screen && arc.angle <= kPi)
-                {
-                    // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of
-                    // products; off by ~1e-15, against the margin 1e-9. With angle <= pi a root
-                    // whose sine is below -1e-9 is beyond the end tolerances (1e-12) of
-                    // onArcParameter, and so is one more than 1e-9 past the end direction.
-                    // Scaled by rho: the signs need no division.
-                    const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
-                    const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
-                    const bool endKnown = endKnownFor(arc, endCos);
-                    const double margin = kRootDirectionMargin * rho;
-                    auto offArc = [&](int i) {
-                        return clearlyOffArc(cosRoot[i], sinRoot[i], margin, endKnown, endCos, endSin);
-                    };
-                    if (offArc(0) && (offArc(1) || dropBackward()))
-                        return 0;
-                }
-                const double delta = std::acos(c);
-                const double psi = std::atan2(y, x);
-                double roots[2] = {onArcParameter(psi - delta, arc.angle),
-                                   onArcParameter(psi + delta, arc.angle)};
-                const bool single = delta == 0.0 || delta == kPi;
-                if (single || (roots[1] >= 0.0 && dropBackward()))
-                    roots[1] = -1.0;
-                if (roots[0] > roots[1] && roots[1] >= 0.0)
-                    std::swap(roots[0], roots[1]);
-                for (double root : roots)
-                    if (root >= 0.0)
-                        s[count++] = root;
+                roots.kind = CircleRoots::Kind::roots;
+                roots.x = x;
+                roots.y = y;
+                roots.rho = rho;
+                roots.c = c;
+                roots.sd = sd;
+                roots.screen = screen;
+                // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of
+                // products, for the screen (candidatesOn()); off by ~1e-15, against its margin 1e-9.
+                roots.cosRoot = {x * c + y * sd, x * c - y * sd};
+                roots.sinRoot = {y * c - x * sd, y * c + x * sd};
+                roots.backward =
+                    forwardOnly &&
+                    surelyBackward(sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);
+                return roots;
+            }
+        }  // namespace
+
+        std::size_t candidatesOn(CircleRoots &roots, double angle, double endCos, double endSin,
+                                 std::array<double, 2> &s)
+        {
+            std::size_t count = 0;
+            if (roots.kind == CircleRoots::Kind::everyPoint)
+            {
+                s[count++] = 0.0;
+                if (angle > 0.0)
+                    s[count++] = angle;
                 return count;
+            }
+            if (roots.kind == CircleRoots::Kind::none)
+                return 0;
+            if (roots.screen && angle <= kPi)
+            {
+                // With angle <= pi a root whose sine is below -1e-9 is beyond the end tolerances
+                // (1e-12) of onArcParameter, and so is one more than 1e-9 past the end
+                // direction. Scaled by rho: the signs need no division. The root psi + delta
+                // is also left out where it surely turns backward.
+                const bool endKnown = endKnownFor(angle, endCos);
+                const double margin = kRootDirectionMargin * roots.rho;
+                auto offArc = [&](int i) {
+                    return clearlyOffArc(roots.cosRoot[i], roots.sinRoot[i], margin, endKnown, endCos, endSin);
+                };
+                if (offArc(0) && (offArc(1) || roots.backward))
+                    return 0;
+            }
+            if (!(roots.delta == roots.delta))
+            {
+                roots.delta = std::acos(roots.c);
+                roots.psi = std::atan2(roots.y, roots.x);
+            }
+            const double delta = roots.delta, psi = roots.psi;
+            double on[2] = {onArcParameter(psi - delta, angle), onArcParameter(psi + delta, angle)};
+            const bool single = delta == 0.0 || delta == kPi;
+            if (single || (on[1] >= 0.0 && roots.backward))
+                on[1] = -1.0;
+            if (on[0] > on[1] && on[1] >= 0.0)
+                std::swap(on[0], on[1]);
+            for (double root : on)
+                if (root >= 0.0)
+                    s[count++] = root;
+            return count;
+        }
+
+        CircleRoots screenedCircleRoots(const Arc &arc, const Eigen::Vector3d &target, bool filter)
+        {
+            return circleRoots(arc, target, true, filter, true);
+        }
+
+        namespace
+        {
+            /** The turning-point candidates, by the closed form; with \e screen, targets whose
+                roots lie off the arc by far more than round-off are ruled out first, without
+                acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN); with
+                \e forwardOnly, the root psi + delta is left out where it surely turns backward
+                (surelyBackward): no search takes a new arc of forward angle pi or more. */
+            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s,
+                                   bool screen, bool filter, double endCos, double endSin, bool forwardOnly)
+            {
+                CircleRoots roots = circleRoots(arc, target, screen, filter, forwardOnly);
+                return candidatesOn(roots, arc.angle, endCos, endSin, s);
             }
         }  // namespace
 
@@ -376,7 +410,7 @@ namespace needleplan
                 return -1;
             const double cosRoot[2] = {x * c + y * sd, x * c - y * sd};
             const double sinRoot[2] = {y * c - x * sd, y * c + x * sd};
-            const bool endKnown = endKnownFor(arc, endCos);
+            const bool endKnown = endKnownFor(arc.angle, endCos);
             const double margin = kRootDirectionMargin * rho;
             const double size = target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + arc.radius;
             int count = 0;

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace needleplan::detail
@@ -28,6 +29,36 @@ namespace needleplan::detail
         roots on the circle's far half are ruled out). */
     std::size_t screenedTurningPointCandidates(const Arc &arc, const Eigen::Vector3d &target, bool filter,
                                                double endCos, double endSin, std::array<double, 2> &s);
+
+    /** All of screenedTurningPointCandidates() for one target that does not depend on where
+        the arc ends: the closed form's roots on the arc's circle. A search that asks again for
+        arcs of the same circle cut shorter (the channel a needle retracts along) keeps it. */
+    struct CircleRoots
+    {
+        enum class Kind : unsigned char
+        {
+            none,        ///< no root (or ruled out by the filter or the clear-miss screen)
+            everyPoint,  ///< the target lies on the circle: the arc's ends are the candidates
+            roots        ///< the roots psi -+ delta
+        };
+        Kind kind{Kind::none};
+        bool screen{false};    // the screen of roots off the arc applies
+        bool backward{false};  // the root psi + delta surely turns backward
+        double x{0.0}, y{0.0}, rho{0.0};  // the target in the arc's frame, rho = |(x, y)|
+        double c{0.0}, sd{0.0};           // cos(delta), sin(delta)
+        std::array<double, 2> cosRoot{}, sinRoot{};  // the roots' directions, scaled by rho
+        double psi{std::numeric_limits<double>::quiet_NaN()};    // atan2(y, x), once needed
+        double delta{std::numeric_limits<double>::quiet_NaN()};  // acos(c), once needed
+    };
+
+    /** The CircleRoots of screenedTurningPointCandidates(arc, target, filter, ...). */
+    CircleRoots screenedCircleRoots(const Arc &arc, const Eigen::Vector3d &target, bool filter);
+
+    /** The candidates on the arc of \e roots' circle that ends at \e angle (\e endCos and
+        \e endSin its cosine and sine, or NaN): screenedTurningPointCandidates() of that arc, the
+        same doubles. Computes \e roots' psi and delta the first time they are needed. */
+    std::size_t candidatesOn(CircleRoots &roots, double angle, double endCos, double endSin,
+                             std::array<double, 2> &s);
 
     /** The directions (cos s, sin s) of the closed form's roots for \e target that the screen
         of screenedTurningPointCandidates() (without the filter, \e endCos and \e endSin as

@@ -294,6 +294,62 @@ TEST(TurningPoints, EveryScreenedCandidateLiesAlongOneOfTheCandidateDirections)
     EXPECT_GT(unknown, 0);
 }
 
+TEST(TurningPoints, CircleRootsGiveEveryCutOfTheArcItsScreenedCandidatesBitForBit)
+{
+    // A search keeps screenedCircleRoots() of an arc and asks candidatesOn() for the same arc
+    // cut shorter (the channel, cut where a later arc leaves it): the roots of the whole arc must
+    // serve every cut, each answer screenedTurningPointCandidates() of the cut arc itself, the
+    // same doubles, with and without the filter and the end's direction, for cuts at random, at
+    // each root and within round-off of it, at 0 and beyond half a turn; for targets near the
+    // tori, on the arc's own circle and on its axis. The roots are asked again after their acos
+    // and atan2 are kept. (Whether the candidates themselves are right is the tests' above.)
+    RandomGeometry random(61);
+    constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+    int found = 0, cutOff = 0, onCircle = 0;
+    for (int i = 0; i < 4000; ++i)
+    {
+        const Arc arc = random.arc(2.0 * kPi);
+        Eigen::Vector3d target = arc.center + random.point(2.5 * arc.radius);
+        if (i % 3 == 0)
+            target = reachedFrom(arc, random.uniform(0.0, arc.angle), random.uniform(-kPi, kPi),
+                                 random.uniform(0.0, kPi));
+        if (i % 41 == 0)
+            target = arc.pointAt(random.uniform(0.0, 2.0 * kPi));
+        if (i % 43 == 0)
+            target = arc.center + random.uniform(-2.0, 2.0) * arc.radius * arc.e1.cross(arc.e2);
+        const bool filter = i % 2 == 0;
+        detail::CircleRoots roots = detail::screenedCircleRoots(arc, target, filter);
+        onCircle += roots.kind == detail::CircleRoots::Kind::everyPoint ? 1 : 0;
+        std::array<double, 2> whole{};
+        const std::size_t wholeCount = detail::turningPointCandidates(arc, target, whole);
+        std::vector<double> cuts{arc.angle, 0.0, random.uniform(0.0, arc.angle), random.uniform(0.0, 0.5 * arc.angle)};
+        for (std::size_t k = 0; k < wholeCount; ++k)
+            for (double near : {0.0, 1e-13, -1e-13, 5e-13, -5e-13, 2e-12})
+                if (whole[k] + near >= 0.0)
+                    cuts.push_back(whole[k] + near);
+        for (double cut : cuts)
+            for (bool endGiven : {true, false})
+            {
+                Arc shorter = arc;
+                shorter.angle = cut;
+                const double endCos = endGiven ? std::cos(cut) : kUnknown;
+                const double endSin = endGiven ? std::sin(cut) : kUnknown;
+                std::array<double, 2> expected{}, got{};
+                const std::size_t count =
+                    detail::screenedTurningPointCandidates(shorter, target, filter, endCos, endSin, expected);
+                ASSERT_EQ(detail::candidatesOn(roots, cut, endCos, endSin, got), count)
+                    << "case " << i << ", cut " << cut;
+                for (std::size_t k = 0; k < count; ++k)
+                    EXPECT_EQ(std::memcmp(&expected[k], &got[k], sizeof(double)), 0) << "case " << i << ", cut " << cut;
+                found += int(count);
+                cutOff += count < wholeCount ? 1 : 0;
+            }
+    }
+    EXPECT_GT(found, 10000);
+    EXPECT_GT(cutOff, 1000);  // cuts that leave out roots the whole arc has
+    EXPECT_GT(onCircle, 10);
+}
+
 TEST(TurningPoints, PossibleTurnsRuleOutOnlyPointsTheScreenFindsNothingFor)
 {
     // markPossibleTurns() may mark a point impossible only where the screened closed form finds
