@@ -39,7 +39,7 @@ needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp s
   search/IntermediateTurnsTest.cpp search/BranchAndBoundTest.cpp search/BoundedCurvatureTest.cpp
   search/RefinementTest.cpp search/PuncturesTest.cpp search/CurvatureBoundsTest.cpp search/ChainCostBoundTest.cpp
   search/FastEnumerationTest.cpp search/ContinuousBoundTest.cpp
-  search/ExhaustiveSearchTest.cpp)
+  search/ExhaustiveSearchTest.cpp search/TurnCacheTest.cpp)
 # ArcTest checks the geometry's internal per-arc distance; BranchAndBoundTest reaches into the
 # search's internals.
 target_include_directories(test_geometry PRIVATE ${PROJECT_SOURCE_DIR}/src/geometry)

@@ -123,6 +123,25 @@ namespace needleplan::detail
             return true;
         }
 
+        /** The turn \e kept holds at \e s (found the same way on the same circle), or else
+            fastTurningPointAt(arc, s, target), kept there if it has room, else in \e scratch. */
+        const ArcTurns::Turn &turnAt(ArcTurns *kept, const Arc &arc, double s, const Eigen::Vector3d &target,
+                                     ArcTurns::Turn &scratch)
+        {
+            ArcTurns::Turn *turn = &scratch;
+            if (kept != nullptr)
+            {
+                if (const ArcTurns::Turn *known = kept->at(s))
+                    return *known;
+                if (ArcTurns::Turn *room = kept->room(s))
+                    turn = room;
+            }
+            turn->s = s;
+            turn->found = fastTurningPointAt(arc, s, target, turn->tp, turn->endCos, turn->endSin, turn->cosS,
+                                             turn->sinS);
+            return *turn;
+        }
+
         /** The forward angle and residual turningPointAt(arc, s, target) gives its new arc, by
             the very same operations, without the new arc's frame and spin; false where
             turningPointAt() fails. */
@@ -589,27 +608,39 @@ namespace needleplan::detail
     }
 
     void ChainGrowth::addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
-                                      const std::array<double, 2> *first, std::size_t firstCount) const
+                                      const std::array<double, 2> *first, std::size_t firstCount,
+                                      TurnCache *cache) const
     {
         // addChildren() without intermediate turns, step for step.
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
         forEachStartArc(tree, node, [&](int on, const Arc &reachable, double upToCos, double upToSin,
                                         unsigned spinsBack) {
             std::array<double, 2> params{};
-            const std::size_t count =
-                first != nullptr && on == node
-                    ? (params = *first, firstCount)
-                    : screenedTurningPointCandidates(reachable, point, settings_.reachabilityFilter, upToCos, upToSin,
-                                                     params);
+            ArcTurns *kept = nullptr;
+            std::size_t count = 0;
+            if (first != nullptr && on == node)
+                params = *first, count = firstCount;
+            else if (cache != nullptr)
+            {
+                // The arc's circle and the target decide the roots; the arc's cut only which of
+                // them it holds: screenedTurningPointCandidates(), the same doubles.
+                kept = cache->find(on, target);
+                if (kept == nullptr)
+                    kept = &cache->add(on, target, screenedCircleRoots(reachable, point, settings_.reachabilityFilter));
+                count = candidatesOn(kept->roots, reachable.angle, upToCos, upToSin, params);
+            }
+            else
+                count = screenedTurningPointCandidates(reachable, point, settings_.reachabilityFilter, upToCos,
+                                                       upToSin, params);
             for (std::size_t k = 0; k < count; ++k)
             {
-                TurningPoint tp;
-                double endCos = 0.0, endSin = 0.0, cosS = 0.0, sinS = 0.0;
-                if (!fastTurningPointAt(reachable, params[k], point, tp, endCos, endSin, cosS, sinS))
+                ArcTurns::Turn scratch;
+                const ArcTurns::Turn &turn = turnAt(kept, reachable, params[k], point, scratch);
+                if (!turn.found)
                     continue;
                 if (const std::optional<CandidateTree::Node> child =
-                        acceptedChild(tree, node, on, tp, target, spinsBack))
-                    added.push_back(tree.add(*child, {endCos, endSin, cosS, sinS}));
+                        acceptedChild(tree, node, on, turn.tp, target, spinsBack))
+                    added.push_back(tree.add(*child, {turn.endCos, turn.endSin, turn.cosS, turn.sinS}));
             }
         });
     }

@@ -14,6 +14,8 @@
 #include "needleplan/search/NextTargetBound.h"
 #include "needleplan/search/SearchSettings.h"
 
+#include "TurnCache.h"
+
 #include "../geometry/TurningPointCandidates.h"
 
 #include <Eigen/Core>
@@ -185,9 +187,12 @@ namespace needleplan::detail
         /** addChildren() for hasFastEnumeration(): the same nodes in the same order, bit for bit,
             with the turning points screened before their inverse trigonometry and each point's
             sine and cosine computed once. With \e first, the turning points on the node's own
-            arc are those given (\e firstCount of them), as familyRoot() found them. */
+            arc are those given (\e firstCount of them), as familyRoot() found them. With \e cache
+            (a depth-first search's, for \e tree), what it finds on each arc towards \e target is
+            kept there, and found there again. */
         void addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
-                             const std::array<double, 2> *first = nullptr, std::size_t firstCount = 0) const;
+                             const std::array<double, 2> *first = nullptr, std::size_t firstCount = 0,
+                             TurnCache *cache = nullptr) const;
 
         /** Gives the arcs of the chain ending at \e node that were built without their spin
             (only a chain that wins needs it) the spin at their turning point, before chainOf(). */

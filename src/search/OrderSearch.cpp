@@ -115,10 +115,11 @@ namespace needleplan::detail
         /** addChildren() by the streamlined enumeration where it applies (SearchSettings::
             fastEnumeration): the same nodes, their spins left to completeSpins() before chainOf(). */
         void addChildrenOf(const ChainGrowth &growth, CandidateTree &tree, int node, int target,
-                           std::vector<int> &added, double ceiling = std::numeric_limits<double>::infinity())
+                           std::vector<int> &added, double ceiling = std::numeric_limits<double>::infinity(),
+                           TurnCache *cache = nullptr)
         {
             if (growth.settings().fastEnumeration && growth.hasFastEnumeration())
-                growth.addChildrenFast(tree, node, target, added);
+                growth.addChildrenFast(tree, node, target, added, nullptr, 0, cache);
             else
                 growth.addChildren(tree, node, target, added, ceiling);
         }
@@ -128,15 +129,23 @@ namespace needleplan::detail
             return tree[node].cost + growth.remainingBound(tree, node) * (1.0 - kBoundSlack);
         }
 
-        /** \e nodes within the spin limit with their keys, in the order given, into \e result. */
+        /** \e nodes within the spin limit with their keys, in the order given, into \e result;
+            those \e dropped says are left out. */
+        template <class Dropped>
         void keyed(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
-                   std::vector<std::pair<double, int>> &result)
+                   std::vector<std::pair<double, int>> &result, Dropped dropped)
         {
             result.clear();
             result.reserve(nodes.size());
             for (int node : nodes)
-                if (growth.withinSpinLimit(tree, node))
+                if (growth.withinSpinLimit(tree, node) && !dropped(node))
                     result.emplace_back(keyOf(growth, tree, node), node);
+        }
+
+        void keyed(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
+                   std::vector<std::pair<double, int>> &result)
+        {
+            keyed(growth, tree, nodes, result, [](int) { return false; });
         }
 
         std::vector<std::pair<double, int>> keyed(const ChainGrowth &growth, const CandidateTree &tree,
@@ -147,11 +156,13 @@ namespace needleplan::detail
             return result;
         }
 
-        /** \e nodes with their keys, in increasing key (ties keep the order given), into \e ranked. */
+        /** \e nodes with their keys, in increasing key (ties keep the order given), into \e ranked;
+            those \e dropped says are left out. */
+        template <class Dropped>
         void rankByKey(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
-                       std::vector<std::pair<double, int>> &ranked)
+                       std::vector<std::pair<double, int>> &ranked, Dropped dropped)
         {
-            keyed(growth, tree, nodes, ranked);
+            keyed(growth, tree, nodes, ranked, dropped);
             std::stable_sort(ranked.begin(), ranked.end(),
                              [](const auto &a, const auto &b) { return a.first < b.first; });
         }
@@ -269,6 +280,7 @@ namespace needleplan::detail
     {
         order_ = order;
         tree_ = CandidateTree();
+        turns_.reset(growth_.targets().size());
         expanded_ = 0;
         levels_.resize(growth_.targets().size());  // one per depth descend() reaches: never moved there
         startFromIncumbent();
@@ -309,14 +321,19 @@ namespace needleplan::detail
         // Children live above this mark and are dropped when the branch is done; the lists of
         // each depth are kept between calls, so that the search does not allocate.
         const std::size_t mark = tree_.nodes.size();
+        const std::size_t turnsMark = turns_.mark();
         std::vector<int> &children = levels_[depth].children;
         std::vector<std::pair<double, int>> &ranked = levels_[depth].ranked;
         children.clear();
         // Paths through waypoints are never the pattern's: one that provably costs more than the
         // best so far would be cut by its key anyway, so it need not be built.
         for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond))
-            addChildrenOf(growth_, tree_, node, target, children, best_);
-        rankByKey(growth_, tree_, children, ranked);
+            addChildrenOf(growth_, tree_, node, target, children, best_, &turns_);
+        // A key is never below the chain's damage: a child that costs as much as the best so far
+        // is cut whatever its bound, and needs none; only complete chains are kept, for the ties.
+        const bool complete = depth + 2 == n;
+        rankByKey(growth_, tree_, children, ranked,
+                  [&](int child) { return !complete && prunable(child, tree_[child].cost); });
         for (const auto &[key, child] : ranked)
         {
             if (blocked(node) || exhausted())
@@ -326,6 +343,8 @@ namespace needleplan::detail
             else if (depth + 2 == n)
                 noteTie(child);  // a complete chain's key is its damage
         }
+        // The turns found on this branch's arcs go first: the nodes at their places change next.
+        turns_.release(turnsMark);
         tree_.nodes.resize(mark);
     }
 

@@ -5,6 +5,7 @@
 
 #include "CandidateTree.h"
 #include "StopPoll.h"
+#include "TurnCache.h"
 
 #include "needleplan/search/MultiTargetSearch.h"
 
@@ -79,6 +80,8 @@ namespace needleplan::detail
         std::optional<InsertionChain> incumbent_;
         const std::vector<int> *order_{nullptr};
         CandidateTree tree_;
+        /** The turning points found on the arcs of the branches being grown. */
+        TurnCache turns_;
         /** descend()'s lists at each depth, kept between calls. */
         struct Level
         {

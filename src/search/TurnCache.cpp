@@ -1,0 +1,92 @@
+#include "TurnCache.h"
+
+#include <cstdint>
+#include <cstring>
+
+namespace needleplan::detail
+{
+    namespace
+    {
+        /** Two parameters are the same if their bits are: -0 is not 0 for the turns kept. */
+        bool sameBits(double a, double b)
+        {
+            std::uint64_t x = 0, y = 0;
+            std::memcpy(&x, &a, sizeof x);
+            std::memcpy(&y, &b, sizeof y);
+            return x == y;
+        }
+    }  // namespace
+
+    const ArcTurns::Turn *ArcTurns::at(double s) const
+    {
+        for (std::size_t k = 0; k < known; ++k)
+            if (sameBits(turns[k].s, s))
+                return &turns[k];
+        return nullptr;
+    }
+
+    ArcTurns::Turn *ArcTurns::room(double s)
+    {
+        if (known == turns.size())
+            return nullptr;
+        Turn &turn = turns[known++];
+        turn.s = s;
+        return &turn;
+    }
+
+    TurnCache::TurnCache(std::size_t targets)
+    {
+        reset(targets);
+    }
+
+    void TurnCache::reset(std::size_t targets)
+    {
+        targets_ = targets;
+        used_ = 0;
+        slotOf_.clear();
+        nodeOf_.clear();
+        known_.clear();
+        entries_.clear();
+    }
+
+    ArcTurns *TurnCache::find(int node, int target)
+    {
+        if (std::size_t(node) >= slotOf_.size() || slotOf_[std::size_t(node)] < 0)
+            return nullptr;
+        const std::size_t slot = std::size_t(slotOf_[std::size_t(node)]);
+        if ((known_[slot] & (1u << unsigned(target))) == 0)
+            return nullptr;
+        return &entries_[slot * targets_ + std::size_t(target)];
+    }
+
+    ArcTurns &TurnCache::add(int node, int target, const CircleRoots &roots)
+    {
+        if (std::size_t(node) >= slotOf_.size())
+            slotOf_.resize(std::size_t(node) + 1, -1);
+        int &slot = slotOf_[std::size_t(node)];
+        if (slot < 0)
+        {
+            slot = int(used_++);
+            if (nodeOf_.size() < used_)
+            {
+                nodeOf_.resize(used_);
+                known_.resize(used_);
+                entries_.resize(used_ * targets_);
+            }
+            nodeOf_[std::size_t(slot)] = node;
+            known_[std::size_t(slot)] = 0;
+        }
+        known_[std::size_t(slot)] |= 1u << unsigned(target);
+        // Only what a new entry is read by is set: a whole new ArcTurns is ten times as much to write.
+        ArcTurns &entry = entries_[std::size_t(slot) * targets_ + std::size_t(target)];
+        entry.roots = roots;
+        entry.known = 0;
+        return entry;
+    }
+
+    void TurnCache::release(std::size_t mark)
+    {
+        while (used_ > mark)
+            slotOf_[std::size_t(nodeOf_[--used_])] = -1;
+    }
+}  // namespace needleplan::detail

@@ -1,0 +1,75 @@
+#ifndef NEEDLEPLAN_SRC_SEARCH_TURN_CACHE_H
+#define NEEDLEPLAN_SRC_SEARCH_TURN_CACHE_H
+
+// Internal to the search: the turning points a depth-first search finds again on the arcs its
+// chains retract along. Not installed.
+
+#include "needleplan/geometry/TurningPoint.h"
+
+#include "../geometry/TurningPointCandidates.h"
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace needleplan::detail
+{
+    /** What ChainGrowth::addChildrenFast() finds on one arc towards one target, for the chains
+        grown later that retract to the same arc, cut shorter: the closed form's roots on its
+        circle, and the turning points at the candidates met so far. A cut moves a candidate only
+        where it falls within round-off of the cut, so at most two are kept, each by its s. */
+    struct ArcTurns
+    {
+        struct Turn
+        {
+            double s{0.0};
+            bool found{false};  // fastTurningPointAt() gave a turning point there
+            TurningPoint tp;
+            double endCos{0.0}, endSin{0.0}, cosS{0.0}, sinS{0.0};
+        };
+        CircleRoots roots;
+        std::array<Turn, 2> turns;
+        std::size_t known{0};
+
+        /** The turn kept at \e s (the same bits), or null. */
+        const Turn *at(double s) const;
+        /** Room for the turn at \e s, or null if two others are kept. */
+        Turn *room(double s);
+    };
+
+    /** ArcTurns by arc (a node of a search's tree) and target, for a depth-first search: what
+        the search finds while it grows a chain's branch is dropped when the branch is done
+        (release()), before the tree's nodes of that branch are, so that an entry always belongs
+        to the node now at its index. */
+    class TurnCache
+    {
+    public:
+        /** An empty cache for a search over \e targets targets. */
+        explicit TurnCache(std::size_t targets = 0);
+
+        /** Empties the cache, for a new tree of \e targets targets. */
+        void reset(std::size_t targets);
+        /** The entry of \e node's arc towards \e target, or null. */
+        ArcTurns *find(int node, int target);
+        /** A new entry of \e node's arc towards \e target with \e roots and no turns yet
+            (invalidates the others' addresses). */
+        ArcTurns &add(int node, int target, const CircleRoots &roots);
+        /** How much the cache holds: release() drops what was added after. */
+        std::size_t mark() const
+        {
+            return used_;
+        }
+        /** Drops the entries of the nodes that entered the cache after \e mark. */
+        void release(std::size_t mark);
+
+    private:
+        std::size_t targets_{0};
+        std::size_t used_{0};               // slots in use, one per node, in the order taken
+        std::vector<int> slotOf_;           // by node: its slot, or -1
+        std::vector<int> nodeOf_;           // by slot
+        std::vector<unsigned> known_;       // by slot: the targets it holds entries for
+        std::vector<ArcTurns> entries_;     // by slot and target
+    };
+}  // namespace needleplan::detail
+
+#endif
