@@ -241,10 +241,13 @@ namespace needleplan
                 roots.c = c;
                 roots.sd = sd;
                 roots.screen = screen;
-                // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of
-                // products, for the screen (candidatesOn()); off by ~1e-15, against its margin 1e-9.
-                roots.cosRoot = {x * c + y * sd, x * c - y * sd};
-                roots.sinRoot = {y * c - x * sd, y * c + x * sd};
+                if (screen)
+                {
+                    // The roots' directions cos(psi -+ delta), sin(psi -+ delta) from sums of products,
+                    // for the screen (candidatesOn()); off by ~1e-15, against its margin 1e-9.
+                    roots.cosRoot = {x * c + y * sd, x * c - y * sd};
+                    roots.sinRoot = {y * c - x * sd, y * c + x * sd};
+                }
                 roots.backward =
                     forwardOnly &&
                     surelyBackward(sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);

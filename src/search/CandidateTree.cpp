@@ -125,13 +125,13 @@ namespace needleplan::detail
 
         /** The turn \e kept holds at \e s (found the same way on the same circle), or else
             fastTurningPointAt(arc, s, target), kept there if it has room, else in \e scratch. */
-        const ArcTurns::Turn &turnAt(ArcTurns *kept, const Arc &arc, double s, const Eigen::Vector3d &target,
-                                     ArcTurns::Turn &scratch)
+        ArcTurns::Turn &turnAt(ArcTurns *kept, const Arc &arc, double s, const Eigen::Vector3d &target,
+                               ArcTurns::Turn &scratch)
         {
             ArcTurns::Turn *turn = &scratch;
             if (kept != nullptr)
             {
-                if (const ArcTurns::Turn *known = kept->at(s))
+                if (ArcTurns::Turn *known = kept->at(s))
                     return *known;
                 if (ArcTurns::Turn *room = kept->room(s))
                     turn = room;
@@ -609,7 +609,7 @@ namespace needleplan::detail
 
     void ChainGrowth::addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
                                       const std::array<double, 2> *first, std::size_t firstCount,
-                                      TurnCache *cache) const
+                                      TurnCache *cache, std::vector<ArcTurns::Turn *> *turnsAdded) const
     {
         // addChildren() without intermediate turns, step for step.
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
@@ -635,12 +635,16 @@ namespace needleplan::detail
             for (std::size_t k = 0; k < count; ++k)
             {
                 ArcTurns::Turn scratch;
-                const ArcTurns::Turn &turn = turnAt(kept, reachable, params[k], point, scratch);
+                ArcTurns::Turn &turn = turnAt(kept, reachable, params[k], point, scratch);
                 if (!turn.found)
                     continue;
                 if (const std::optional<CandidateTree::Node> child =
                         acceptedChild(tree, node, on, turn.tp, target, spinsBack))
+                {
                     added.push_back(tree.add(*child, {turn.endCos, turn.endSin, turn.cosS, turn.sinS}));
+                    if (turnsAdded != nullptr)
+                        turnsAdded->push_back(&turn == &scratch ? nullptr : &turn);
+                }
             }
         });
     }
@@ -906,6 +910,25 @@ namespace needleplan::detail
         else
             channelArcs_.push_back(tree[node].arc);
         return remainingDamageBound(channelArcs_, channelSegments_, targets_, remaining, targetDistances_.data());
+    }
+
+    double ChainGrowth::remainingBound(const CandidateTree &tree, int node, ArcTurns::Turn &turn) const
+    {
+        // The chain's channel is the turn's: its distances are worked out once, as needed.
+        const unsigned remaining = allTargets() & ~tree.reachedMask(node);
+        const unsigned missing = remaining & ~turn.distancesKnown;
+        if (missing != 0)
+        {
+            channelArcs_.clear();
+            if (settings_.treeOfArcs)
+                tree.reachableArcs(node, channelArcs_);
+            else
+                channelArcs_.push_back(tree[node].arc);
+            reachableSetDistances(channelArcs_, targets_, missing, turn.toChannel.data());
+            turn.distancesKnown |= missing;
+        }
+        return remainingDamageBoundFromSetDistances(turn.toChannel.data(), targets_, remaining,
+                                                    targetDistances_.data());
     }
 
     double ChainGrowth::curvatureAwareBound(const CandidateTree &tree, int node) const

@@ -164,6 +164,9 @@ namespace needleplan::detail
         }
         /** remainingDamageBound for the targets the chain ending at \e node has not reached. */
         double remainingBound(const CandidateTree &tree, int node) const;
+        /** The same for a chain whose last arc leaves at \e turn (addChildrenFast()'s), from the
+            distances kept there, the same double; those missing are computed and kept. */
+        double remainingBound(const CandidateTree &tree, int node, ArcTurns::Turn &turn) const;
         /** curvatureAwareDamageBound for the same targets: tighter, and dearer to compute. */
         double curvatureAwareBound(const CandidateTree &tree, int node) const;
         /** True if the chain ending at \e node keeps to the spin limit. */
@@ -189,10 +192,11 @@ namespace needleplan::detail
             sine and cosine computed once. With \e first, the turning points on the node's own
             arc are those given (\e firstCount of them), as familyRoot() found them. With \e cache
             (a depth-first search's, for \e tree), what it finds on each arc towards \e target is
-            kept there, and found there again. */
+            kept there, and found there again; \e turnsAdded then gets, for each node added, the
+            turn kept for it (null if none). */
         void addChildrenFast(CandidateTree &tree, int node, int target, std::vector<int> &added,
                              const std::array<double, 2> *first = nullptr, std::size_t firstCount = 0,
-                             TurnCache *cache = nullptr) const;
+                             TurnCache *cache = nullptr, std::vector<ArcTurns::Turn *> *turnsAdded = nullptr) const;
 
         /** Gives the arcs of the chain ending at \e node that were built without their spin
             (only a chain that wins needs it) the spin at their turning point, before chainOf(). */

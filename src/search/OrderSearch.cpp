@@ -116,36 +116,34 @@ namespace needleplan::detail
             fastEnumeration): the same nodes, their spins left to completeSpins() before chainOf(). */
         void addChildrenOf(const ChainGrowth &growth, CandidateTree &tree, int node, int target,
                            std::vector<int> &added, double ceiling = std::numeric_limits<double>::infinity(),
-                           TurnCache *cache = nullptr)
+                           TurnCache *cache = nullptr, std::vector<ArcTurns::Turn *> *turnsAdded = nullptr)
         {
             if (growth.settings().fastEnumeration && growth.hasFastEnumeration())
-                growth.addChildrenFast(tree, node, target, added, nullptr, 0, cache);
+                growth.addChildrenFast(tree, node, target, added, nullptr, 0, cache, turnsAdded);
             else
                 growth.addChildren(tree, node, target, added, ceiling);
         }
 
-        double keyOf(const ChainGrowth &growth, const CandidateTree &tree, int node)
+        /** A chain's key: its damage plus the bound on the damage still to come, shaved. */
+        double keyFrom(double cost, double bound)
         {
-            return tree[node].cost + growth.remainingBound(tree, node) * (1.0 - kBoundSlack);
+            return cost + bound * (1.0 - kBoundSlack);
         }
 
-        /** \e nodes within the spin limit with their keys, in the order given, into \e result;
-            those \e dropped says are left out. */
-        template <class Dropped>
+        double keyOf(const ChainGrowth &growth, const CandidateTree &tree, int node)
+        {
+            return keyFrom(tree[node].cost, growth.remainingBound(tree, node));
+        }
+
+        /** \e nodes within the spin limit with their keys, in the order given, into \e result. */
         void keyed(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
-                   std::vector<std::pair<double, int>> &result, Dropped dropped)
+                   std::vector<std::pair<double, int>> &result)
         {
             result.clear();
             result.reserve(nodes.size());
             for (int node : nodes)
-                if (growth.withinSpinLimit(tree, node) && !dropped(node))
+                if (growth.withinSpinLimit(tree, node))
                     result.emplace_back(keyOf(growth, tree, node), node);
-        }
-
-        void keyed(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
-                   std::vector<std::pair<double, int>> &result)
-        {
-            keyed(growth, tree, nodes, result, [](int) { return false; });
         }
 
         std::vector<std::pair<double, int>> keyed(const ChainGrowth &growth, const CandidateTree &tree,
@@ -156,15 +154,10 @@ namespace needleplan::detail
             return result;
         }
 
-        /** \e nodes with their keys, in increasing key (ties keep the order given), into \e ranked;
-            those \e dropped says are left out. */
-        template <class Dropped>
-        void rankByKey(const ChainGrowth &growth, const CandidateTree &tree, const std::vector<int> &nodes,
-                       std::vector<std::pair<double, int>> &ranked, Dropped dropped)
+        /** Increasing key; ties keep the order given (with std::stable_sort). */
+        bool byKey(const std::pair<double, int> &a, const std::pair<double, int> &b)
         {
-            keyed(growth, tree, nodes, ranked, dropped);
-            std::stable_sort(ranked.begin(), ranked.end(),
-                             [](const auto &a, const auto &b) { return a.first < b.first; });
+            return a.first < b.first;
         }
 
         /** The roots' places in \e roots with their keys, in increasing key (ties keep the order
@@ -185,8 +178,7 @@ namespace needleplan::detail
                     key = keyOf(growth, tree, node);
                 ranked.emplace_back(key, i);
             }
-            std::stable_sort(ranked.begin(), ranked.end(),
-                             [](const auto &a, const auto &b) { return a.first < b.first; });
+            std::stable_sort(ranked.begin(), ranked.end(), byKey);
             return ranked;
         }
 
@@ -322,18 +314,17 @@ namespace needleplan::detail
         // each depth are kept between calls, so that the search does not allocate.
         const std::size_t mark = tree_.nodes.size();
         const std::size_t turnsMark = turns_.mark();
-        std::vector<int> &children = levels_[depth].children;
-        std::vector<std::pair<double, int>> &ranked = levels_[depth].ranked;
-        children.clear();
+        Level &level = levels_[depth];
+        level.children.clear();
+        level.turns.clear();
         // Paths through waypoints are never the pattern's: one that provably costs more than the
         // best so far would be cut by its key anyway, so it need not be built.
+        // The paper's pattern never retracts past the last arc: nothing kept would be met again.
+        TurnCache *turns = growth_.settings().treeOfArcs ? &turns_ : nullptr;
         for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond))
-            addChildrenOf(growth_, tree_, node, target, children, best_, &turns_);
-        // A key is never below the chain's damage: a child that costs as much as the best so far
-        // is cut whatever its bound, and needs none; only complete chains are kept, for the ties.
-        const bool complete = depth + 2 == n;
-        rankByKey(growth_, tree_, children, ranked,
-                  [&](int child) { return !complete && prunable(child, tree_[child].cost); });
+            addChildrenOf(growth_, tree_, node, target, level.children, best_, turns, &level.turns);
+        rankChildren(level, depth + 2 == n);
+        const std::vector<std::pair<double, int>> &ranked = level.ranked;
         for (const auto &[key, child] : ranked)
         {
             if (blocked(node) || exhausted())
@@ -346,6 +337,24 @@ namespace needleplan::detail
         // The turns found on this branch's arcs go first: the nodes at their places change next.
         turns_.release(turnsMark);
         tree_.nodes.resize(mark);
+    }
+
+    void BranchAndBound::rankChildren(Level &level, bool complete)
+    {
+        // A key is never below the chain's damage: a child that costs as much as the best so far
+        // is cut whatever its bound, and needs none; only complete chains are kept, for the ties.
+        level.turns.resize(level.children.size(), nullptr);  // none where the plain growth added them
+        level.ranked.clear();
+        for (std::size_t i = 0; i < level.children.size(); ++i)
+        {
+            const int child = level.children[i];
+            if (!growth_.withinSpinLimit(tree_, child) || (!complete && prunable(child, tree_[child].cost)))
+                continue;
+            const double bound = level.turns[i] != nullptr ? growth_.remainingBound(tree_, child, *level.turns[i])
+                                                           : growth_.remainingBound(tree_, child);
+            level.ranked.emplace_back(keyFrom(tree_[child].cost, bound), child);
+        }
+        std::stable_sort(level.ranked.begin(), level.ranked.end(), byKey);
     }
 
     void BranchAndBound::offerLeaf(int node)

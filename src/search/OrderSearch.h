@@ -72,6 +72,11 @@ namespace needleplan::detail
         /** Grows the chain ending at \e node at \e depth (a root at 0, towards \e rootSecond). */
         void descend(int node, std::size_t depth, int rootSecond = -1);
         void offerLeaf(int node);
+        struct Level;
+        /** \e level's children within the spin limit with their keys, in increasing key (ties in
+            the order grown), into its ranked list; those that cost the best so far or more are
+            left out, but for \e complete chains (ties are noted among them). */
+        void rankChildren(Level &level, bool complete);
 
         const ChainGrowth &growth_;
         Eigen::Vector3d port_;
@@ -86,6 +91,7 @@ namespace needleplan::detail
         struct Level
         {
             std::vector<int> children;
+            std::vector<ArcTurns::Turn *> turns;  // by child: the turn it leaves at, if kept
             std::vector<std::pair<double, int>> ranked;
         };
         std::vector<Level> levels_;

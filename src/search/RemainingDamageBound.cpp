@@ -213,6 +213,35 @@ namespace needleplan
         return distanceBoundOver(terminals, reachable, straight);
     }
 
+    void reachableSetDistances(const std::vector<Arc> &reachable, const std::vector<Eigen::Vector3d> &targets,
+                               unsigned which, double *toSet)
+    {
+        // distanceBoundOver()'s distances, arc by arc in the same order: the same minima.
+        for (std::size_t t = 0; t < targets.size(); ++t)
+            if ((which & (1u << t)) != 0)
+                toSet[t] = std::numeric_limits<double>::infinity();
+        for (const Arc &arc : reachable)
+        {
+            const detail::ArcDistance distance(arc);
+            for (std::size_t t = 0; t < targets.size(); ++t)
+                if ((which & (1u << t)) != 0)
+                    toSet[t] = std::min(toSet[t], distance(targets[t]));
+        }
+    }
+
+    double remainingDamageBoundFromSetDistances(const double *toSet, const std::vector<Eigen::Vector3d> &targets,
+                                                unsigned remaining, const double *distances)
+    {
+        Terminals terminals = terminalsOf(targets, remaining, distances);
+        if (terminals.size() == 0)
+            return 0.0;
+        std::size_t k = 0;
+        for (std::size_t t = 0; t < targets.size(); ++t)
+            if ((remaining & (1u << t)) != 0)
+                terminals.toSet()[k++] = toSet[t];
+        return steinerBound(terminals);
+    }
+
     double curvatureAwareDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                      const std::vector<Eigen::Vector3d> &remaining, double radius)
     {

@@ -17,7 +17,7 @@ namespace needleplan::detail
         }
     }  // namespace
 
-    const ArcTurns::Turn *ArcTurns::at(double s) const
+    ArcTurns::Turn *ArcTurns::at(double s)
     {
         for (std::size_t k = 0; k < known; ++k)
             if (sameBits(turns[k].s, s))
@@ -31,6 +31,7 @@ namespace needleplan::detail
             return nullptr;
         Turn &turn = turns[known++];
         turn.s = s;
+        turn.distancesKnown = 0;
         return &turn;
     }
 
@@ -56,7 +57,7 @@ namespace needleplan::detail
         const std::size_t slot = std::size_t(slotOf_[std::size_t(node)]);
         if ((known_[slot] & (1u << unsigned(target))) == 0)
             return nullptr;
-        return &entries_[slot * targets_ + std::size_t(target)];
+        return &entries_[slot][std::size_t(target)];
     }
 
     ArcTurns &TurnCache::add(int node, int target, const CircleRoots &roots)
@@ -71,14 +72,14 @@ namespace needleplan::detail
             {
                 nodeOf_.resize(used_);
                 known_.resize(used_);
-                entries_.resize(used_ * targets_);
+                entries_.push_back(std::make_unique<ArcTurns[]>(targets_));
             }
             nodeOf_[std::size_t(slot)] = node;
             known_[std::size_t(slot)] = 0;
         }
         known_[std::size_t(slot)] |= 1u << unsigned(target);
         // Only what a new entry is read by is set: a whole new ArcTurns is ten times as much to write.
-        ArcTurns &entry = entries_[std::size_t(slot) * targets_ + std::size_t(target)];
+        ArcTurns &entry = entries_[std::size_t(slot)][std::size_t(target)];
         entry.roots = roots;
         entry.known = 0;
         return entry;

@@ -4,12 +4,14 @@
 // Internal to the search: the turning points a depth-first search finds again on the arcs its
 // chains retract along. Not installed.
 
+#include "needleplan/Limits.h"
 #include "needleplan/geometry/TurningPoint.h"
 
 #include "../geometry/TurningPointCandidates.h"
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace needleplan::detail
@@ -26,13 +28,18 @@ namespace needleplan::detail
             bool found{false};  // fastTurningPointAt() gave a turning point there
             TurningPoint tp;
             double endCos{0.0}, endSin{0.0}, cosS{0.0}, sinS{0.0};
+            /** The targets' distances to the channel of the arc that leaves here (the arc, this
+                arc up to s, and the arcs this one grew from up to their branch points): the
+                same for every chain that takes this turn, for the bound of its damage to come. */
+            std::array<double, limit::kMaxTargets> toChannel;
+            unsigned distancesKnown{0};  // the targets whose toChannel is set
         };
         CircleRoots roots;
         std::array<Turn, 2> turns;
         std::size_t known{0};
 
         /** The turn kept at \e s (the same bits), or null. */
-        const Turn *at(double s) const;
+        Turn *at(double s);
         /** Room for the turn at \e s, or null if two others are kept. */
         Turn *room(double s);
     };
@@ -51,8 +58,8 @@ namespace needleplan::detail
         void reset(std::size_t targets);
         /** The entry of \e node's arc towards \e target, or null. */
         ArcTurns *find(int node, int target);
-        /** A new entry of \e node's arc towards \e target with \e roots and no turns yet
-            (invalidates the others' addresses). */
+        /** A new entry of \e node's arc towards \e target with \e roots and no turns yet. An
+            entry stays where it is until its node's branch is released. */
         ArcTurns &add(int node, int target, const CircleRoots &roots);
         /** How much the cache holds: release() drops what was added after. */
         std::size_t mark() const
@@ -65,10 +72,10 @@ namespace needleplan::detail
     private:
         std::size_t targets_{0};
         std::size_t used_{0};               // slots in use, one per node, in the order taken
-        std::vector<int> slotOf_;           // by node: its slot, or -1
-        std::vector<int> nodeOf_;           // by slot
-        std::vector<unsigned> known_;       // by slot: the targets it holds entries for
-        std::vector<ArcTurns> entries_;     // by slot and target
+        std::vector<int> slotOf_;      // by node: its slot, or -1
+        std::vector<int> nodeOf_;      // by slot
+        std::vector<unsigned> known_;  // by slot: the targets it holds entries for
+        std::vector<std::unique_ptr<ArcTurns[]>> entries_;  // by slot, then target: never moved
     };
 }  // namespace needleplan::detail
 

@@ -30,6 +30,16 @@ namespace needleplan
     double remainingDamageBound(const std::vector<Arc> &reachable, const std::vector<Segment> &straight,
                                 const std::vector<Eigen::Vector3d> &targets, unsigned remaining,
                                 const double *distances = nullptr);
+    /** \brief Each target whose bit is set in \e which: its distance to the nearest of
+        \e reachable, into \e toSet[t] for target t (the other entries are left as they are):
+        the distances remainingDamageBound() takes, the same doubles, for a caller that keeps them. */
+    void reachableSetDistances(const std::vector<Arc> &reachable, const std::vector<Eigen::Vector3d> &targets,
+                               unsigned which, double *toSet);
+    /** \brief remainingDamageBound(reachable, {}, targets, remaining, distances) from the
+        remaining targets' distances to \e reachable as reachableSetDistances() gives them
+        (\e toSet[t] for target t): the same double. */
+    double remainingDamageBoundFromSetDistances(const double *toSet, const std::vector<Eigen::Vector3d> &targets,
+                                                unsigned remaining, const double *distances = nullptr);
     /** \brief The same bound with the needle's curvature (at most 1/\e radius) taken into account.
 
         The new arcs hold, for every remaining target, a path from a point of the channel to it
