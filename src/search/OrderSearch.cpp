@@ -317,10 +317,10 @@ namespace needleplan::detail
         Level &level = levels_[depth];
         level.children.clear();
         level.turns.clear();
-        // Paths through waypoints are never the pattern's: one that provably costs more than the
-        // best so far would be cut by its key anyway, so it need not be built.
         // The paper's pattern never retracts past the last arc: nothing kept would be met again.
         TurnCache *turns = growth_.settings().treeOfArcs ? &turns_ : nullptr;
+        // Paths through waypoints are never the pattern's: one that provably costs more than the
+        // best so far would be cut by its key anyway, so it need not be built.
         for (int target : nextTargetsOf(tree_, node, depth, n, order_, rootSecond))
             addChildrenOf(growth_, tree_, node, target, level.children, best_, turns, &level.turns);
         rankChildren(level, depth + 2 == n);
