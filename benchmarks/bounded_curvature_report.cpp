@@ -335,7 +335,8 @@ static int run(int argc, char **argv)
     const double bound = steinerLowerBound(problem.targets, problem.ports);
     std::printf("  %-34s %10.5f", "lower bound (Steiner tree)", bound);
     if (bounded.result.best && std::isfinite(bound))
-        std::printf("  (the best plan's damage is %.1f %% above it)", 100.0 * (bounded.result.best->damage() / bound - 1.0));
+        std::printf("  (the best plan's damage is %.1f %% above it)",
+                    100.0 * (bounded.result.best->damage() / bound - 1.0));
     std::printf("\n  map time bounded / constant: %.2fx\n\n", bounded.seconds / constant.seconds);
     singleTargetBattery(10000);
     randomBattery(cases);

@@ -76,7 +76,8 @@ namespace
             return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
         };
         if (a.maps.perOrder.size() != b.maps.perOrder.size() || !same(a.maps.minimum, b.maps.minimum) ||
-            a.maps.bestOrder != b.maps.bestOrder || a.bestPort != b.bestPort || a.best.has_value() != b.best.has_value())
+            a.maps.bestOrder != b.maps.bestOrder || a.bestPort != b.bestPort ||
+            a.best.has_value() != b.best.has_value())
             return false;
         for (std::size_t o = 0; o < a.maps.perOrder.size(); ++o)
             if (!same(a.maps.perOrder[o], b.maps.perOrder[o]))

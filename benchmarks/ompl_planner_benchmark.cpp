@@ -74,7 +74,8 @@ static int run(int argc, char **argv)
             }));
             ompl.push_back(timed([&] { omplDamage = solveThroughOmpl(problem, threads); }));
         }
-        std::printf("  %-34s %-8u %10.4f %14.9f\n", "library search (as in the CLI)", threads, median(library), libraryDamage);
+        std::printf("  %-34s %-8u %10.4f %14.9f\n", "library search (as in the CLI)", threads, median(library),
+                    libraryDamage);
         std::printf("  %-34s %-8u %10.4f %14.9f\n", "MultiTargetInsertionPlanner (OMPL)", threads, median(ompl),
                     omplDamage);
         std::printf("  ratio OMPL / library: %.2fx; same damage: %s\n\n", median(ompl) / median(library),

@@ -80,13 +80,18 @@ namespace
     {
         Options o;
         po::options_description description("order_search_benchmark options");
-        description.add_options()("help", "this text")("min-targets", po::value(&o.minTargets)->default_value(3))(
-            "max-targets", po::value(&o.maxTargets)->default_value(12))("seeds", po::value(&o.seeds)->default_value(3))(
-            "grid", po::value(&o.grid)->default_value(5), "ports per side")(
-            "rotations", po::value(&o.rotations)->default_value(61))("spheres", po::value(&o.spheres)->default_value(0))(
-            "exhaustive-up-to", po::value(&o.exhaustiveUpTo)->default_value(5))(
-            "exact-up-to", po::value(&o.exactUpTo)->default_value(8))(
-            "beam-width", po::value(&o.beamWidth)->default_value(1024))("threads", po::value(&o.threads)->default_value(2));
+        po::options_description_easy_init add = description.add_options();
+        add("help", "this text");
+        add("min-targets", po::value(&o.minTargets)->default_value(3));
+        add("max-targets", po::value(&o.maxTargets)->default_value(12));
+        add("seeds", po::value(&o.seeds)->default_value(3));
+        add("grid", po::value(&o.grid)->default_value(5), "ports per side");
+        add("rotations", po::value(&o.rotations)->default_value(61));
+        add("spheres", po::value(&o.spheres)->default_value(0));
+        add("exhaustive-up-to", po::value(&o.exhaustiveUpTo)->default_value(5));
+        add("exact-up-to", po::value(&o.exactUpTo)->default_value(8));
+        add("beam-width", po::value(&o.beamWidth)->default_value(1024));
+        add("threads", po::value(&o.threads)->default_value(2));
         po::variables_map vm;
         po::store(po::parse_command_line(argc, argv, description), vm);
         po::notify(vm);

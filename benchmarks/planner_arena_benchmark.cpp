@@ -127,8 +127,8 @@ namespace
         }
         auto environment = std::make_shared<ObstacleEnvironment>(problem.spheres, problem.boxes, std::move(meshes),
                                                                  std::move(surfaces));
-        si->setStateValidityChecker(
-            std::make_shared<EnvironmentValidityChecker>(si, environment, 0.5 * problem.needleDiameter, problem.ports.z));
+        si->setStateValidityChecker(std::make_shared<EnvironmentValidityChecker>(
+            si, environment, 0.5 * problem.needleDiameter, problem.ports.z));
         si->setStateValidityCheckingResolution(0.005);
         si->setMotionValidator(std::make_shared<ArcMotionValidator>(si, makeArcValidator(problem)));
     }
@@ -205,8 +205,9 @@ namespace
         // space, the third control), as read-only parameters: the log records them beside
         // needleplan's own "steering".
         const bool geometric = name == "RRT (arc steering)";
-        const bool bounded = geometric ? si->getStateSpace()->as<NeedleStateSpace>()->isDutyCycled()
-                                       : controlSi->getControlSpace()->getDimension() > NeedleControlSpace::CURVATURE_FRACTION;
+        const bool bounded =
+            geometric ? si->getStateSpace()->as<NeedleStateSpace>()->isDutyCycled()
+                      : controlSi->getControlSpace()->getDimension() > NeedleControlSpace::CURVATURE_FRACTION;
         const std::string steering = steeringName(bounded ? Steering::BoundedCurvature : Steering::ConstantCurvature);
         const std::string controls = geometric ? "none (the state space's steering)"
                                                : bounded ? "insertion_speed spin_rate curvature_fraction"
@@ -233,8 +234,8 @@ namespace
                     // Bounded curvature: a step may bend less than 1/R (straight at 0).
                     step.curvature ? tip.bend(step.value, *step.curvature) : tip.insert(step.value, problem.radius);
                     if (step.reachesTarget > 0)
-                        worst = std::max(worst,
-                                         (tip.position() - problem.targets[std::size_t(step.reachesTarget - 1)]).norm());
+                        worst = std::max(
+                            worst, (tip.position() - problem.targets[std::size_t(step.reachesTarget - 1)]).norm());
                     break;
                 case PlanStep::Action::Retract:
                     step.curvature ? tip.bend(-step.value, *step.curvature)
@@ -362,7 +363,8 @@ namespace
         run["tissue damage REAL"] = all ? fullPrecision(baseline.getTissueDamage()) : "";
         run["targets reached INTEGER"] = std::to_string(baseline.getTargetsReached());
         run["turns INTEGER"] = std::to_string(baseline.getTurns());
-        run["max target error REAL"] = baseline.getTargetsReached() > 0 ? fullPrecision(baseline.getMaxTargetError()) : "";
+        run["max target error REAL"] =
+            baseline.getTargetsReached() > 0 ? fullPrecision(baseline.getMaxTargetError()) : "";
         // The planner sums speed x duration over its controls; the runner measures the same
         // length from the branches' states (an independent check that the damage is exact
         // for straight and bent motions alike) and the curvature they were inserted with.

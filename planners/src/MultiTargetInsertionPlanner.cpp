@@ -77,7 +77,8 @@ namespace needleplan
         specs_.multithreaded = true;
         specs_.directed = true;
         declareParam<unsigned>("rotation_samples", this, &MultiTargetInsertionPlanner::setRotationSamples,
-                               &MultiTargetInsertionPlanner::getRotationSamples, "1:" + std::to_string(limit::kMaxRotationSamples));
+                               &MultiTargetInsertionPlanner::getRotationSamples,
+                               "1:" + std::to_string(limit::kMaxRotationSamples));
         declareParam<bool>("reachability_filter", this, &MultiTargetInsertionPlanner::setReachabilityFilter,
                            &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
         declareParam<bool>("tree_of_arcs", this, &MultiTargetInsertionPlanner::setTreeOfArcs,
@@ -85,7 +86,8 @@ namespace needleplan
         declareParam<std::string>("steering", this, &MultiTargetInsertionPlanner::setSteering,
                                   &MultiTargetInsertionPlanner::getSteering, "constant_curvature,bounded_curvature");
         declareParam<std::string>("order_search", this, &MultiTargetInsertionPlanner::setOrderSearch,
-                                  &MultiTargetInsertionPlanner::getOrderSearch, "auto,exhaustive,branch_and_bound,beam");
+                                  &MultiTargetInsertionPlanner::getOrderSearch,
+                                  "auto,exhaustive,branch_and_bound,beam");
         declareParam<unsigned>("beam_width", this, &MultiTargetInsertionPlanner::setBeamWidth,
                                &MultiTargetInsertionPlanner::getBeamWidth, "1:" + std::to_string(limit::kMaxBeamWidth));
         declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
@@ -96,8 +98,8 @@ namespace needleplan
         declareParam<unsigned>("intermediate_rotations", this, &MultiTargetInsertionPlanner::setIntermediateRotations,
                                &MultiTargetInsertionPlanner::getIntermediateRotations,
                                "1:" + std::to_string(limit::kMaxIntermediateRotations));
-        declareParam<bool>("refine", this, &MultiTargetInsertionPlanner::setRefine, &MultiTargetInsertionPlanner::getRefine,
-                           "0,1");
+        declareParam<bool>("refine", this, &MultiTargetInsertionPlanner::setRefine,
+                           &MultiTargetInsertionPlanner::getRefine, "0,1");
         declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
                                &MultiTargetInsertionPlanner::getPortGridX, "1:1000");
         declareParam<unsigned>("port_grid_y", this, &MultiTargetInsertionPlanner::setPortGridY,
@@ -550,7 +552,9 @@ namespace needleplan
         {
             const ob::PlannerDataVertex vertex(treeStates_[v]);
             const bool isTarget = std::find(treeTargets_.begin(), treeTargets_.end(), v) != treeTargets_.end();
-            index[v] = v == 0 ? data.addStartVertex(vertex) : isTarget ? data.addGoalVertex(vertex) : data.addVertex(vertex);
+            index[v] = v == 0     ? data.addStartVertex(vertex)
+                       : isTarget ? data.addGoalVertex(vertex)
+                                  : data.addVertex(vertex);
         }
         for (const TreeEdge &edge : treeEdges_)
             data.addEdge(index[edge.from], index[edge.to], ob::PlannerDataEdge(), ob::Cost(edge.length));

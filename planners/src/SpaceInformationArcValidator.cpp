@@ -82,7 +82,8 @@ namespace needleplan
         for (unsigned i = 0; i <= intervals; ++i)
         {
             const double f = double(i) / double(intervals);
-            NeedleStateSpace::setTipFrame(state.get(), TipFrame((1.0 - f) * a + f * b, heading, heading.unitOrthogonal()));
+            NeedleStateSpace::setTipFrame(state.get(),
+                                          TipFrame((1.0 - f) * a + f * b, heading, heading.unitOrthogonal()));
             if (!si_->isValid(state.get()))
                 return false;
         }

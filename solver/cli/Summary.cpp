@@ -112,8 +112,8 @@ namespace needleplan
                 out << "\nTree of arcs (turning points on any arc the needle can retract to):\n";
             if (!tree.feasible)
                 return void(out << "  no plan\n");
-            out << "  order " << orderText(tree.order, problem.targetLabels) << ", port " << tuple(tree.port, 4) << ", tissue damage "
-                << fixed(tree.tissueDamage, 5) << ", " << tree.turns << " spins";
+            out << "  order " << orderText(tree.order, problem.targetLabels) << ", port " << tuple(tree.port, 4)
+                << ", tissue damage " << fixed(tree.tissueDamage, 5) << ", " << tree.turns << " spins";
             if (tree.tissueDamage < pattern.tissueDamage)
                 out << " (" << fixed(100.0 * (tree.tissueDamage / pattern.tissueDamage - 1.0), 2)
                     << " % against the paper's pattern)";
@@ -231,8 +231,9 @@ namespace needleplan
             printTree(out, problem, solution.gridPlan, plan);
         if (problem.refine && solution.plan.feasible)
             out << "\nContinuous refinement of the port and the first-arc rotation (the plan file):\n  grid "
-                << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4) << " -> refined "
-                << fixed(solution.plan.tissueDamage, 6) << " at " << tuple(solution.plan.port, 4) << "\n";
+                << fixed(solution.gridPlan.tissueDamage, 6) << " at " << tuple(solution.gridPlan.port, 4)
+                << " -> refined " << fixed(solution.plan.tissueDamage, 6) << " at " << tuple(solution.plan.port, 4)
+                << "\n";
         const bool certified = solution.certificate && solution.certificate->lowerBound > 0.0;
         if (problem.refine && solution.plan.feasible && certified)
         {

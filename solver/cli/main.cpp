@@ -141,15 +141,18 @@ namespace
     {
         Options o;
         po::options_description named("options");
-        named.add_options()("help,h", "show this help")("output,o", po::value(&o.planPath), "write the plan JSON here")(
-            "map", po::value(&o.mapPath), "write the damage maps (CSV) here")("path", po::value(&o.pathPath), kPathHelp)(
-            "slicer", po::value(&o.slicerDir),
+        po::options_description_easy_init add = named.add_options();
+        add("help,h", "show this help");
+        add("output,o", po::value(&o.planPath), "write the plan JSON here");
+        add("map", po::value(&o.mapPath), "write the damage maps (CSV) here");
+        add("path", po::value(&o.pathPath), kPathHelp);
+        add("slicer", po::value(&o.slicerDir),
             "write the plan for 3D Slicer into this directory (created if missing): path.mrk.json, "
-            "points.mrk.json, channel.ply")(
-            "threads", po::value(&o.threads), "worker threads (default: all hardware threads)")(
-            "no-prefilter", po::bool_switch(&o.noPrefilter), "switch the reachability tori pre-filter off")(
-            "pareto", po::value(&o.pareto), "also print the least damage with 0 .. N intermediate turns (N <= 3)")(
-            "quiet", po::bool_switch(&o.quiet), "no progress on stderr");
+            "points.mrk.json, channel.ply");
+        add("threads", po::value(&o.threads), "worker threads (default: all hardware threads)");
+        add("no-prefilter", po::bool_switch(&o.noPrefilter), "switch the reachability tori pre-filter off");
+        add("pareto", po::value(&o.pareto), "also print the least damage with 0 .. N intermediate turns (N <= 3)");
+        add("quiet", po::bool_switch(&o.quiet), "no progress on stderr");
         po::options_description hidden;
         hidden.add_options()("command", po::value(&o.command))("problem", po::value(&o.problem));
         po::options_description all;
@@ -206,8 +209,9 @@ namespace
         turns per target, each solved on its own. */
     void printPareto(const std::vector<Problem> &problems, const Options &o)
     {
-        std::cout << "\nIntermediate turns against tissue damage (--pareto; each row allows up to that many per target):\n"
-                  << "  turns  tissue damage   spins  order      port\n";
+        std::cout
+            << "\nIntermediate turns against tissue damage (--pareto; each row allows up to that many per target):\n"
+            << "  turns  tissue damage   spins  order      port\n";
         for (int k = 0; k < int(problems.size()); ++k)
         {
             const Problem &limited = problems[std::size_t(k)];

@@ -76,7 +76,8 @@ namespace needleplan
         }
     }  // namespace
 
-    Solution solveProblem(const Problem &placed, unsigned threads, std::function<void(std::size_t, std::size_t)> progress)
+    Solution solveProblem(const Problem &placed, unsigned threads,
+                          std::function<void(std::size_t, std::size_t)> progress)
     {
         checkProblem(placed);
         const Problem problem = inSolverFrame(placed);

@@ -59,9 +59,10 @@ namespace needleplan::detail
             }
             solution.plan = Plan::fromPunctures(std::move(plans));
             solution.gridPlan = Plan::fromPunctures(std::move(gridPlans));
-            solution.patternPlan = patternPlans.size() == split.blocks.size()
-                                       ? Plan::fromPunctures(std::move(patternPlans))
-                                       : Plan::infeasible("some puncture's targets have no plan of the paper's pattern.");
+            solution.patternPlan =
+                patternPlans.size() == split.blocks.size()
+                    ? Plan::fromPunctures(std::move(patternPlans))
+                    : Plan::infeasible("some puncture's targets have no plan of the paper's pattern.");
         }
     }  // namespace
 

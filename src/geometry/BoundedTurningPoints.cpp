@@ -79,9 +79,8 @@ namespace needleplan
                     {
                         // dL/ds goes from - to +: a local minimum in between.
                         boost::uintmax_t iterations = 60;
-                        const auto root = boost::math::tools::toms748_solve(slope, uPrev, u, fPrev, f,
-                                                                            boost::math::tools::eps_tolerance<double>(48),
-                                                                            iterations);
+                        const auto root = boost::math::tools::toms748_solve(
+                            slope, uPrev, u, fPrev, f, boost::math::tools::eps_tolerance<double>(48), iterations);
                         out.push_back(0.5 * (root.first + root.second));
                     }
                     uPrev = u;

@@ -10,7 +10,8 @@ namespace needleplan
         /** "the <kind> obstacle "name"", or \e unnamed for an obstacle without a name. */
         std::string described(const char *kind, const ObstacleTraits &traits, const std::string &unnamed)
         {
-            return traits.name.empty() ? unnamed : std::string("the ") + kind + " obstacle " + detail::quoted(traits.name);
+            return traits.name.empty() ? unnamed
+                                       : std::string("the ") + kind + " obstacle " + detail::quoted(traits.name);
         }
 
         /** Whether a mesh obstacle holds \e point grown by \e margin. A solid without a

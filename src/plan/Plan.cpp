@@ -80,7 +80,8 @@ namespace needleplan
                     tip = {on.startsOn, on.turnParam};
                 }
                 if (next.turnParam > tip.offset + 1e-12)
-                    throw std::logic_error("Plan::fromChain: a turning point lies beyond where the needle can retract to");
+                    throw std::logic_error(
+                        "Plan::fromChain: a turning point lies beyond where the needle can retract to");
                 const ChainArc &on = chain.arcs[std::size_t(tip.current)];
                 // An intermediate turn spins where the arc ends: nothing to retract.
                 const bool atIntermediateTurn = on.target < 0 && next.turnParam >= tip.offset;
@@ -91,7 +92,8 @@ namespace needleplan
             const int target = next.target + 1;  // 0: an intermediate turn, no target
             // With bounded curvature an arc then a straight piece: one insertion, two steps.
             if (next.arc.angle > 0.0 || next.straight == 0.0)
-                plan.steps.push_back({PlanStep::Action::Insert, next.arc.length(), next.straight > 0.0 ? 0 : target, std::nullopt});
+                plan.steps.push_back(
+                    {PlanStep::Action::Insert, next.arc.length(), next.straight > 0.0 ? 0 : target, std::nullopt});
             if (next.straight > 0.0)
                 plan.steps.push_back({PlanStep::Action::Insert, next.straight, target, 0.0});
             if (target > 0)

@@ -318,7 +318,8 @@ namespace needleplan
             // The validation checks the span as ports.x and ports.y, which a template has not.
             for (std::size_t k = 0; k < 2; ++k)
                 if (const double span = k == 0 ? p.ports.xMax : p.ports.yMax; span > limit::kMaxMagnitude)
-                    spacing.at(k).fail("spans " + detail::formatNumber(span) + " over ports.grid, more than the limit of " +
+                    spacing.at(k).fail("spans " + detail::formatNumber(span) +
+                                       " over ports.grid, more than the limit of " +
                                        detail::formatNumber(limit::kMaxMagnitude));
             p.portFrame = templateFrame(origin, u, v);
         }
@@ -562,7 +563,8 @@ namespace needleplan
             if (search.has("order_search"))
                 p.orderSearch = readOrderSearch(search.at("order_search"));
             if (search.has("intermediate_turns"))
-                p.intermediateTurns = unsigned(search.at("intermediate_turns").integer(0, limit::kMaxIntermediateTurns));
+                p.intermediateTurns =
+                    unsigned(search.at("intermediate_turns").integer(0, limit::kMaxIntermediateTurns));
             if (search.has("intermediate_grid"))
                 p.intermediateGrid = unsigned(search.at("intermediate_grid").integer(1, limit::kMaxIntermediateGrid));
             if (search.has("intermediate_rotations"))
@@ -588,7 +590,8 @@ namespace needleplan
                 throw ProblemError("malformed JSON for a problem: the document must be an object, not " +
                                    std::string(doc.type_name()));
             const Field root(doc, "");
-            root.object({"needle", "frame", "targets", "ports", "search", "tissue", "obstacles", "limits", "reference"});
+            root.object(
+                {"needle", "frame", "targets", "ports", "search", "tissue", "obstacles", "limits", "reference"});
             Problem p;
             const Field needle = root.at("needle");
             needle.object({"radius", "diameter", "steering"});
@@ -627,7 +630,8 @@ namespace needleplan
         try
         {
             const json doc = detail::parseStrictJson(text);
-            return readDocument(doc, baseDirectory.empty() ? std::filesystem::current_path() : std::filesystem::path(baseDirectory));
+            return readDocument(doc, baseDirectory.empty() ? std::filesystem::current_path()
+                                                           : std::filesystem::path(baseDirectory));
         }
         catch (const detail::StrictJsonError &e)
         {

@@ -291,7 +291,9 @@ namespace needleplan
                 checkTargetsClear(
                     p, obstacleLabel(name, traits), traits, true,
                     [&](const Eigen::Vector3d &t) { return (t - sphere.center).norm() <= sphere.radius; },
-                    [&](const Eigen::Vector3d &t) { return std::max(0.0, (t - sphere.center).norm() - sphere.radius); });
+                    [&](const Eigen::Vector3d &t) {
+                        return std::max(0.0, (t - sphere.center).norm() - sphere.radius);
+                    });
             }
             for (std::size_t i = 0; i < p.boxes.size(); ++i)
             {

@@ -45,7 +45,8 @@ namespace needleplan
             std::vector<MarkupsPoint> points;
             const std::vector<const Plan *> punctures = puncturesOf(plan);
             for (std::size_t k = 0; k < punctures.size(); ++k)
-                points.push_back({punctures.size() == 1 ? "port" : "port " + std::to_string(k + 1), punctures[k]->port});
+                points.push_back(
+                    {punctures.size() == 1 ? "port" : "port " + std::to_string(k + 1), punctures[k]->port});
             for (std::size_t i = 0; i < problem.targets.size(); ++i)
                 points.push_back({i < problem.targetLabels.size() ? problem.targetLabels[i]
                                                                    : "target " + std::to_string(i + 1),

@@ -109,7 +109,8 @@ namespace needleplan
                 for (std::size_t k = 0; k < sides_; ++k)
                 {
                     const double angle = 2 * kPi * (double(k) + phase) / double(sides_);
-                    mesh_.vertices.push_back(centre + radius_ * (std::cos(angle) * normal + std::sin(angle) * binormal));
+                    mesh_.vertices.push_back(centre +
+                                             radius_ * (std::cos(angle) * normal + std::sin(angle) * binormal));
                 }
             }
 

@@ -9,7 +9,8 @@ namespace needleplan
 {
     AnalyticArcValidator::AnalyticArcValidator(double skinZ, std::optional<AlignedBox> tissue,
                                                std::vector<Sphere> spheres, double radius)
-      : skinZ_(skinZ), tissue_(std::move(tissue)), spheres_(std::move(spheres)), tolerance_(limit::kBoundaryTolerance * radius)
+      : skinZ_(skinZ), tissue_(std::move(tissue)), spheres_(std::move(spheres)),
+        tolerance_(limit::kBoundaryTolerance * radius)
     {
     }
 

@@ -63,7 +63,8 @@ namespace needleplan
             low = low.cwiseMax(problem.tissue->min.head<2>());
             high = high.cwiseMin(problem.tissue->max.head<2>());
         }
-        const PortGrid plane{low.x(), high.x(), low.y(), high.y(), 0.0, problem.intermediateGrid, problem.intermediateGrid};
+        const PortGrid plane{
+            low.x(), high.x(), low.y(), high.y(), 0.0, problem.intermediateGrid, problem.intermediateGrid};
         std::vector<Eigen::Vector3d> waypoints;
         for (double depth : depths)
             for (std::size_t i = 0; i < plane.size(); ++i)

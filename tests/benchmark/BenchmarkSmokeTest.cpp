@@ -69,7 +69,8 @@ namespace
         const auto isPlannerCount = [](const std::string &l) {
             const std::size_t space = l.find(' ');
             return space != std::string::npos && space > 0 && l.substr(space) == " planners" &&
-                   std::all_of(l.begin(), l.begin() + std::ptrdiff_t(space), [](char c) { return c >= '0' && c <= '9'; });
+                   std::all_of(l.begin(), l.begin() + std::ptrdiff_t(space),
+                               [](char c) { return c >= '0' && c <= '9'; });
         };
         while (std::getline(log, line) && !isPlannerCount(line))
         {
@@ -198,7 +199,8 @@ TEST_P(BenchmarkSmokeProblem, EveryReportedAnswerReplays)
             ASSERT_FALSE(branch["states"].empty());
             for (const json &state : branch["states"])
             {
-                const Eigen::Vector3d p(state["p"][0].get<double>(), state["p"][1].get<double>(), state["p"][2].get<double>());
+                const Eigen::Vector3d p(state["p"][0].get<double>(), state["p"][1].get<double>(),
+                                        state["p"][2].get<double>());
                 EXPECT_TRUE((p.array() >= world.tissueMin.array() - 1e-9).all() &&
                             (p.array() <= world.tissueMax.array() + 1e-9).all())
                     << entry.path();
@@ -268,7 +270,8 @@ TEST_P(BenchmarkSmokeProblem, EveryPlannerPlansTheProblemsModel)
     for (const auto &run : needleplanBlock(blocks)->runs)
     {
         EXPECT_EQ(run.at("targets reached INTEGER"), "3");
-        EXPECT_LE(std::stod(run.at("max target error REAL")), 1e-9 * 1.5);  // 1e-9 R, replayed with each step's curvature
+        // 1e-9 R, replayed with each step's curvature
+        EXPECT_LE(std::stod(run.at("max target error REAL")), 1e-9 * 1.5);
     }
 }
 

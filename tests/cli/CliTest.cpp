@@ -397,7 +397,8 @@ namespace
             {"MissingNeedleRadius", with("needle", "{}"), "missing field 'needle.radius'"},
             {"MissingTargets", without("targets"), "missing field 'targets'"},
             {"MissingPorts", without("ports"), "missing field 'ports'"},
-            {"MissingPortsX", with("ports", R"({"y": [0.0, 1.0], "z": 0.0, "grid": [5, 5]})"), "missing field 'ports.x'"},
+            {"MissingPortsX", with("ports", R"({"y": [0.0, 1.0], "z": 0.0, "grid": [5, 5]})"),
+             "missing field 'ports.x'"},
             {"MissingPortsGrid", with("ports", R"({"x": [0.0, 1.0], "y": [0.0, 1.0], "z": 0.0})"),
              "missing field 'ports.grid'"},
             {"MissingSearch", without("search"), "missing field 'search'"},
@@ -574,11 +575,14 @@ namespace
             {"MeshFileNotAString", with("obstacles", R"([{"type": "mesh", "file": 3}])"), "field 'obstacles[0].file'"},
             {"MeshFileEmpty", with("obstacles", R"([{"type": "mesh", "file": ""}])"), "field 'obstacles[0].file'"},
             {"MeshWithoutFile", with("obstacles", R"([{"type": "mesh"}])"), "field 'obstacles[0].file'"},
-            {"NegativeNeedleDiameter", with("needle", R"({"radius": 1.5, "diameter": -0.1})"), "field 'needle.diameter'"},
-            {"NeedleDiameterNotANumber", with("needle", R"({"radius": 1.5, "diameter": "thin"})"), "field 'needle.diameter'"},
+            {"NegativeNeedleDiameter", with("needle", R"({"radius": 1.5, "diameter": -0.1})"),
+             "field 'needle.diameter'"},
+            {"NeedleDiameterNotANumber", with("needle", R"({"radius": 1.5, "diameter": "thin"})"),
+             "field 'needle.diameter'"},
             {"UnknownLimit", with("limits", R"({"max_arc_angle": 90})"), "unknown field 'limits.max_arc_angle'"},
             {"NegativeLimit", with("limits", R"({"max_depth": -1})"), "field 'limits.max_depth'"},
-            {"EntryAngleAbove180", with("limits", R"({"max_entry_angle_deg": 200})"), "field 'limits.max_entry_angle_deg'"},
+            {"EntryAngleAbove180", with("limits", R"({"max_entry_angle_deg": 200})"),
+             "field 'limits.max_entry_angle_deg'"},
             {"FractionalSpinLimit", with("limits", R"({"max_spins": 1.5})"), "field 'limits.max_spins'"},
             {"LimitsNotAnObject", with("limits", "[1, 2]"), "field 'limits'"},
             {"DuplicateTopLevelKey", valid().set("needle", R"({"radius": 1.5}, "needle": {"radius": 2.0})"),
@@ -671,7 +675,8 @@ namespace
 
         const CliRun run = runCli(args);
         EXPECT_EQ(run.exitCode, 1) << describe(run);
-        EXPECT_NE(run.err.find(expect), std::string::npos) << "expected '" << expect << "' in stderr\n" << describe(run);
+        EXPECT_NE(run.err.find(expect), std::string::npos) << "expected '" << expect << "' in stderr\n"
+                                                           << describe(run);
         EXPECT_TRUE(run.out.empty()) << "a usage error writes nothing on stdout\n" << describe(run);
         EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "one line on stderr\n" << describe(run);
         EXPECT_EQ(run.err.rfind("needleplan: error: ", 0), 0u) << describe(run);
@@ -1073,7 +1078,8 @@ namespace
         for (const json &t : plan.at("order"))
             inOrder.push_back(targets.at(std::size_t(t.get<int>() - 1)));
         ASSERT_EQ(inOrder.size(), targets.size());
-        const Eigen::Vector3d lo = vectorOf(problem.at("tissue").at("min")), hi = vectorOf(problem.at("tissue").at("max"));
+        const Eigen::Vector3d lo = vectorOf(problem.at("tissue").at("min")),
+                              hi = vectorOf(problem.at("tissue").at("max"));
         const testing_support::PathReport report = testing_support::replayPath(poses, radius, inOrder, lo, hi);
         EXPECT_TRUE(report.ok) << report.failures;
         EXPECT_EQ(report.targetsReached, targets.size());
@@ -1094,7 +1100,8 @@ namespace
         const fs::path path = freshPath("path.csv");
         const SolvedFiles s = solve(problem, {"--path", path.string()});
         ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
-        EXPECT_NE(s.run.out.find("2 punctures (no single puncture reaches every target):"), std::string::npos) << s.run.out;
+        EXPECT_NE(s.run.out.find("2 punctures (no single puncture reaches every target):"), std::string::npos)
+            << s.run.out;
         EXPECT_NE(s.run.out.find("  puncture 2: port ("), std::string::npos) << s.run.out;
         const replay::Report report =
             replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
@@ -1368,7 +1375,8 @@ namespace
             const fs::path plan = freshPath("plan.json"), map = freshPath("map.csv");
             const CliRun run = runCli({"plan", path, "-o", plan.string(), "--map", map.string(), "--threads", "2"});
             ASSERT_EQ(run.exitCode, 0) << describe(run);
-            EXPECT_EQ(readFile(plan).value_or(""), readFile(source + "/tests/data/golden/" + name + ".plan.json").value_or("?"))
+            EXPECT_EQ(readFile(plan).value_or(""),
+                      readFile(source + "/tests/data/golden/" + name + ".plan.json").value_or("?"))
                 << name;
             EXPECT_EQ(fnv1a(readFile(map).value_or("")), maps[name]) << name << ": the damage map changed";
         }
@@ -1380,6 +1388,7 @@ namespace
         const fs::path plan = freshPath("plan.json");
         const CliRun run = runCli({"plan", problem.string(), "-o", plan.string()});
         ASSERT_EQ(run.exitCode, 0) << describe(run);
-        EXPECT_EQ(readFile(plan).value_or(""), readFile(source + "/tests/data/golden/paper_example1.plan.json").value_or("?"));
+        EXPECT_EQ(readFile(plan).value_or(""),
+                  readFile(source + "/tests/data/golden/paper_example1.plan.json").value_or("?"));
     }
 }  // namespace

@@ -35,7 +35,8 @@ TEST(OmplConsumer, ItsSimplifiedPathStillReachesEveryTargetWithTheSameDamage)
            pose.b.y() >> pose.b.z())
         poses.push_back(pose);
     ASSERT_GE(poses.size(), 2u);
-    const needleplan::Problem problem = needleplan::readProblemFile(testing_support::examplePath("paper_example1.json"));
+    const needleplan::Problem problem =
+        needleplan::readProblemFile(testing_support::examplePath("paper_example1.json"));
     std::vector<Eigen::Vector3d> ordered;
     for (int target : document.at("order").get<std::vector<int>>())
         ordered.push_back(problem.targets[std::size_t(target - 1)]);

@@ -132,7 +132,8 @@ TEST(ArcDistance, GivesArcDistanceToBitForBitAlsoOnTheSectorsEdges)
                 p = arc.center;
             const double expected = arc.distanceTo(p);
             const double got = distance(p);
-            ASSERT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << trial << " " << k << ": " << expected << " " << got;
+            ASSERT_EQ(std::memcmp(&expected, &got, sizeof got), 0)
+                << trial << " " << k << ": " << expected << " " << got;
         }
     }
     EXPECT_GT(edges, 10000u);

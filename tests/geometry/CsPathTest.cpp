@@ -512,8 +512,9 @@ TEST(CsPath, BehindOnTheHeadingLine)
     for (int i = 0; i < 200; ++i)
     {
         const double radius = 0.3 + 0.02 * i;
-        const TipFrame from = i % 2 ? randomPose(rng, radius)
-                                    : TipFrame(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
+        const TipFrame from =
+            i % 2 ? randomPose(rng, radius)
+                  : TipFrame(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
         const double u = distance(rng);
         const Eigen::Vector3d q = from.position() - u * from.heading();
         const CsPath path = shortestCsPath(from, q, radius);

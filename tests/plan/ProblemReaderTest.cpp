@@ -53,5 +53,6 @@ TEST(ProblemReader, ErrorsNameTheField)
     EXPECT_EQ(message("\"needle\": {\"r\\nx\u202ey\u00fc\": 1}"),
               "p.json: unknown field 'needle.r\\nx\\u202Ey\u00fc'");
     EXPECT_EQ(message(R"("needle": {})"), "p.json: missing field 'needle.radius'");
-    EXPECT_EQ(message(R"("needle": {"radius": 1e999})"), "p.json: field 'needle.radius': must be a finite number (number overflow parsing '1e999')");
+    EXPECT_EQ(message(R"("needle": {"radius": 1e999})"),
+              "p.json: field 'needle.radius': must be a finite number (number overflow parsing '1e999')");
 }

@@ -124,7 +124,8 @@ TEST(ReplayCurvature, AStraightInsertMovesAlongTheHeading)
     // Curvature 0, L = 2: from (0, 0, 0) along +z to (0, 0, 2).
     const replay::World w = world(problem({{0.0, 0.0, 2.0}}));
     EXPECT_EQ(w.steering, "bounded_curvature");
-    const replay::Report report = replay::replayPlan(plan(json::array({curved(insert(2.0, 1), 0)}), {1}, 2.0, 0.0, 0), w);
+    const replay::Report report =
+        replay::replayPlan(plan(json::array({curved(insert(2.0, 1), 0)}), {1}, 2.0, 0.0, 0), w);
     ASSERT_TRUE(report.ok) << report.summary();
     EXPECT_LT(report.maxTargetError, 1e-15);
     EXPECT_EQ(report.maxArcAngleDeg, 0.0);
@@ -132,7 +133,8 @@ TEST(ReplayCurvature, AStraightInsertMovesAlongTheHeading)
     EXPECT_EQ(report.tissueDamage, 2.0);
 
     // The same length without a curvature is an arc of radius 1 and ends elsewhere.
-    EXPECT_TRUE(failsWith(replay::replayPlan(plan(json::array({insert(2.0, 1)}), {1}, 2.0, 0.0, 0), w), "tip misses target 1"));
+    EXPECT_TRUE(
+        failsWith(replay::replayPlan(plan(json::array({insert(2.0, 1)}), {1}, 2.0, 0.0, 0), w), "tip misses target 1"));
 }
 
 TEST(ReplayCurvature, AnArcThenAStraightPiece)
@@ -226,15 +228,17 @@ TEST(ReplayCurvature, HalfTheCurvatureIsACircleOfTwiceTheRadius)
         EXPECT_NEAR(arc.maxArcAngleDeg, 90.0, 1e-12);
     }
     // Curvature 1/R = 1 on the circle of radius 2 ends elsewhere.
-    EXPECT_TRUE(failsWith(replay::replayPlan(plan(json::array({insert(kPi, 1)}), {1}, kPi, 0.0, 0), world(problem({first}))),
-                          "tip misses target 1"));
+    EXPECT_TRUE(
+        failsWith(replay::replayPlan(plan(json::array({insert(kPi, 1)}), {1}, kPi, 0.0, 0), world(problem({first}))),
+                  "tip misses target 1"));
 }
 
 TEST(ReplayCurvature, RefusesACurvatureAboveOneOverR)
 {
     const replay::World w = world(problem({{0.0, 0.0, 2.0}}));
     const json over = plan(json::array({curved(insert(2.0, 1), 1.5)}), {1}, 2.0, 0.0, 0);
-    EXPECT_TRUE(failsWith(replay::replayPlan(over, w), "steps[0].curvature: must be in [0, 1/R] (1/R = 1.000000), not 1.5"));
+    EXPECT_TRUE(
+        failsWith(replay::replayPlan(over, w), "steps[0].curvature: must be in [0, 1/R] (1/R = 1.000000), not 1.5"));
     // 1/R against the problem's R: 0.75 is below 1 but above 1/R = 0.5 when R = 2.
     const json overHalf = plan(json::array({curved(insert(kPi, 1), 0.75)}), {1}, kPi, 0.0, 0, 2.0);
     EXPECT_TRUE(failsWith(replay::replayPlan(overHalf, world(problem({{2.0, 0.0, 2.0}}, "bounded_curvature", 2.0))),
@@ -258,7 +262,8 @@ TEST(ReplayCurvature, RefusesANegativeCurvature)
     EXPECT_TRUE(failsWith(replay::replayPlan(plan(json::array({curved(insert(2.0, 1), -0.1)}), {1}, 2.0, 0.0, 0), w),
                           "steps[0].curvature: must be in [0, 1/R] (1/R = 1.000000), not -0.1"));
     // -1e-13 is 0 up to round-off.
-    const replay::Report rounded = replay::replayPlan(plan(json::array({curved(insert(2.0, 1), -1e-13)}), {1}, 2.0, 0.0, 0), w);
+    const replay::Report rounded =
+        replay::replayPlan(plan(json::array({curved(insert(2.0, 1), -1e-13)}), {1}, 2.0, 0.0, 0), w);
     EXPECT_TRUE(rounded.ok) << rounded.summary();
 }
 
@@ -267,12 +272,14 @@ TEST(ReplayCurvature, RefusesACurvatureThatIsNotANumber)
     const replay::World w = world(problem({{0.0, 0.0, 2.0}}));
     for (const json &value : {json("0"), json(nullptr), json(true), json::array({0.0}), json::object()})
     {
-        const replay::Report report = replay::replayPlan(plan(json::array({curved(insert(2.0, 1), value)}), {1}, 2.0, 0.0, 0), w);
+        const replay::Report report =
+            replay::replayPlan(plan(json::array({curved(insert(2.0, 1), value)}), {1}, 2.0, 0.0, 0), w);
         EXPECT_TRUE(failsWith(report, "steps[0].curvature: must be in [0, 1/R] (1/R = 1.000000), not " + value.dump()))
             << value.dump();
     }
     // Not a malformed-plan exception: the failure names the step.
-    const replay::Report text = replay::replayPlan(plan(json::array({curved(insert(2.0, 1), "0")}), {1}, 2.0, 0.0, 0), w);
+    const replay::Report text =
+        replay::replayPlan(plan(json::array({curved(insert(2.0, 1), "0")}), {1}, 2.0, 0.0, 0), w);
     for (const std::string &failure : text.failures)
         EXPECT_EQ(failure.find("malformed plan"), std::string::npos) << failure;
 }
@@ -294,7 +301,8 @@ TEST(ReplayCurvature, AConstantCurvatureNeedleTakesOnlyArcsOfRadiusR)
     const json back = plan(json::array({insert(kPi / 2, 1), curved(retract(0.5), 0.5)}), {1}, kPi / 2, 0.0, 0);
     EXPECT_TRUE(failsWith(replay::replayPlan(back, w), "steps[1].curvature: 0.5 is below 1/R"));
     // "curvature": 1/R written out is the paper's arc.
-    const json arc = plan(json::array({curved(insert(kPi / 2, 1), 1.0), curved(retract(0.25), 1.0)}), {1}, kPi / 2, 0.0, 0);
+    const json arc =
+        plan(json::array({curved(insert(kPi / 2, 1), 1.0), curved(retract(0.25), 1.0)}), {1}, kPi / 2, 0.0, 0);
     const replay::Report explicitArc = replay::replayPlan(arc, world(problem({{1.0, 0.0, 1.0}}, nullptr)));
     EXPECT_TRUE(explicitArc.ok) << explicitArc.summary();
 }

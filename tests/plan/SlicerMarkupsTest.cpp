@@ -161,8 +161,9 @@ TEST(SlicerMarkups, ErrorsNameTheFieldAndTheFile)
     EXPECT_EQ(readError([](json &d) { d["markups"][0]["type"] = "ROI"; }),
               "markups file 't.mrk.json': field 'markups[0].type': is \"ROI\"; needleplan reads the points of a "
               "Fiducial (point list), Line, Angle, Curve or ClosedCurve");
-    EXPECT_EQ(readError([](json &d) { d["markups"][0]["coordinateSystem"] = "IJK"; }),
-              "markups file 't.mrk.json': field 'markups[0].coordinateSystem': must be \"RAS\" or \"LPS\", not \"IJK\"");
+    EXPECT_EQ(
+        readError([](json &d) { d["markups"][0]["coordinateSystem"] = "IJK"; }),
+        "markups file 't.mrk.json': field 'markups[0].coordinateSystem': must be \"RAS\" or \"LPS\", not \"IJK\"");
     EXPECT_EQ(readError([](json &d) { d["markups"][0]["coordinateUnits"] = "um"; }),
               "markups file 't.mrk.json': field 'markups[0].coordinateUnits': must be \"mm\" (needleplan's unit), "
               "not \"um\"");
@@ -296,7 +297,8 @@ TEST(SlicerMarkups, WritesTheFieldsSlicerNeeds)
         EXPECT_EQ(list["markups"][0]["controlPoints"][1].at("label"), "T1");
     }
     // The members in the order Slicer 5 writes them.
-    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(markupsPointListJson(points, CoordinateSystem::LPS));
+    const nlohmann::ordered_json ordered =
+        nlohmann::ordered_json::parse(markupsPointListJson(points, CoordinateSystem::LPS));
     std::vector<std::string> keys;
     for (const auto &item : ordered["markups"][0].items())
         keys.push_back(item.key());
@@ -556,7 +558,8 @@ TEST(TubeMesh, SharpBendsReversalsAndRepeatedPoints)
         // a reader that merges equal positions keeps the surface closed.
         std::set<std::array<double, 3>> positions;
         for (const Eigen::Vector3d &v : mesh.vertices)
-            if (std::none_of(lines[l].begin(), lines[l].end(), [&](const Eigen::Vector3d &c) { return sameBits(v, c); }))
+            if (std::none_of(lines[l].begin(), lines[l].end(),
+                             [&](const Eigen::Vector3d &c) { return sameBits(v, c); }))
                 EXPECT_TRUE(positions.insert({v.x(), v.y(), v.z()}).second) << v.transpose();
         const fs::path dir = scratch("fold");
         writeMeshFile(mesh, (dir / "fold.stl").string());

@@ -107,9 +107,10 @@ TEST(TemplatePorts, ReadsHolesAtOriginPlusSpacingAlongUAndV)
     EXPECT_EQ(inSolverFrame(p).targets[0], Eigen::Vector3d(10.5, 14.5, 12));
     // The x/y/z form may ask for a template's heading too.
     const Problem rectangle = parseProblem(
-        replaced(replaced(templateText(R"({"x": [-5, 5], "y": [-5, 5], "z": 0, "grid": [3, 3], "direction": "normal"})"),
-                          "12, -4.5", "-4.5, 12"),
-                 "24, -5.5", "-5.5, 24"),
+        replaced(
+            replaced(templateText(R"({"x": [-5, 5], "y": [-5, 5], "z": 0, "grid": [3, 3], "direction": "normal"})"),
+                     "12, -4.5", "-4.5, 12"),
+            "24, -5.5", "-5.5, 24"),
         "p.json");
     EXPECT_EQ(rectangle.entryDirection, EntryDirection::Normal);
     EXPECT_TRUE(isIdentityFrame(rectangle.portFrame));

@@ -232,7 +232,8 @@ TEST(BoundedCurvaturePathReplay, AcceptsArcThenStraightAndStraightRetractionsOnl
         return testing_support::replayPath(poses, radius, {}, lo, hi, o);
     };
 
-    const testing_support::PathReport good = testing_support::replayPath({port, cs, back}, radius, {cs.p}, lo, hi, duty);
+    const testing_support::PathReport good =
+        testing_support::replayPath({port, cs, back}, radius, {cs.p}, lo, hi, duty);
     EXPECT_TRUE(good.ok) << good.failures;
     EXPECT_EQ(good.targetsReached, 1u);
     EXPECT_NEAR(good.inserted, radius * theta + straight, 1e-12);
@@ -357,7 +358,8 @@ TEST(BoundedCurvatureStateSpace, ARetractionAlongTheArcJustCutIsAMotion)
     for (int i = 0; i < 300; ++i)
     {
         const double radius = random.uniform(0.5, 3.0);
-        auto space = testing_support::needleSpace(radius, true, Eigen::Vector3d::Constant(-20), Eigen::Vector3d::Constant(20));
+        auto space =
+            testing_support::needleSpace(radius, true, Eigen::Vector3d::Constant(-20), Eigen::Vector3d::Constant(20));
         auto si = std::make_shared<ob::SpaceInformation>(space);
         si->setStateValidityChecker([](const ob::State *) { return true; });
         si->setMotionValidator(std::make_shared<ArcMotionValidator>(si));
@@ -495,7 +497,8 @@ TEST(BoundedCurvatureStockPlanners, AGeometricRrtOnTheDutyCycledSpaceReachesASin
         EXPECT_LE((end.p - target).norm(), tolerance + 1e-12) << "attempt " << attempt;
         EXPECT_TRUE(ss.getGoal()->isSatisfied(path.getState(unsigned(path.getStateCount() - 1))));
         // A path that is no chain of radius-R arcs used the duty-cycled steering's straight pieces.
-        straightUsed = straightUsed || !testing_support::replayPath(tipPoses(path), space->getRadius(), {}, low, high).ok;
+        straightUsed =
+            straightUsed || !testing_support::replayPath(tipPoses(path), space->getRadius(), {}, low, high).ok;
     }
     EXPECT_GT(solved, 0) << "the check above never ran";
     EXPECT_TRUE(straightUsed) << "no path used a straight piece";
@@ -518,7 +521,8 @@ TEST(BoundedCurvatureControls, ADutyCycledSpaceHasACurvatureFractionControlInZer
 TEST(BoundedCurvatureControls, ThePropagatorMovesStraightOrAlongRadiusROverTheFraction)
 {
     const double radius = 1.5;
-    auto space = testing_support::needleSpace(radius, true, Eigen::Vector3d::Constant(-9), Eigen::Vector3d::Constant(9));
+    auto space =
+        testing_support::needleSpace(radius, true, Eigen::Vector3d::Constant(-9), Eigen::Vector3d::Constant(9));
     const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     ASSERT_EQ(si->getControlSpace()->getDimension(), 3u);
     NeedleStatePropagator propagator(si);

@@ -98,7 +98,8 @@ TEST(MultiTargetInsertionPlanner, GivesTheCliPlanForExampleOneThroughOmpl)
     EXPECT_EQ(plan.port, cli.port);
     EXPECT_EQ(planToJson(plan), planToJson(cli));
 
-    const replay::Report report = replayLibraryPlan(plan, replay::worldFromProblemFile(examplePath("paper_example1.json")));
+    const replay::Report report =
+        replayLibraryPlan(plan, replay::worldFromProblemFile(examplePath("paper_example1.json")));
     EXPECT_TRUE(report.ok) << report.summary();
 
     // The PathGeometric: every step a piece of one circle or a spin, each target met in order,
@@ -118,8 +119,8 @@ TEST(MultiTargetInsertionPlanner, StopsWhenToldWithTheBestPlanSoFarThenResumes)
     example.planner->setThreads(1);
     // The condition reads the live progress property, as OMPL's Benchmark would.
     const auto &planner = *example.planner;
-    const ob::PlannerStatus early =
-        example.planner->solve(ob::PlannerTerminationCondition([&planner] { return planner.getPortsSearched() >= 60; }));
+    const ob::PlannerStatus early = example.planner->solve(
+        ob::PlannerTerminationCondition([&planner] { return planner.getPortsSearched() >= 60; }));
     // A plan that reaches every target is exact in OMPL's terms, optimised or not.
     ASSERT_EQ(early, ob::PlannerStatus::EXACT_SOLUTION);
     EXPECT_EQ(example.planner->getPortsSearched(), 60u);
@@ -128,7 +129,8 @@ TEST(MultiTargetInsertionPlanner, StopsWhenToldWithTheBestPlanSoFarThenResumes)
     ASSERT_TRUE(first.feasible);
     EXPECT_GE(first.tissueDamage, cliSolution().plan.tissueDamage - 1e-12);
     EXPECT_EQ(example.planner->getBestDamage(), first.tissueDamage);
-    const replay::Report report = replayLibraryPlan(first, replay::worldFromProblemFile(examplePath("paper_example1.json")));
+    const replay::Report report =
+        replayLibraryPlan(first, replay::worldFromProblemFile(examplePath("paper_example1.json")));
     EXPECT_TRUE(report.ok) << report.summary();
     EXPECT_TRUE(example.replaySolutionPath().ok);
 
@@ -180,7 +182,8 @@ TEST(MultiTargetInsertionPlanner, SettingsAreOmplParametersAndDataIsATreeOfArcs)
 {
     OmplExample example("paper_example1.json");
     ob::ParamSet &params = example.planner->params();
-    for (const char *name : {"rotation_samples", "reachability_filter", "tree_of_arcs", "threads", "port_grid_x", "port_grid_y"})
+    for (const char *name :
+         {"rotation_samples", "reachability_filter", "tree_of_arcs", "threads", "port_grid_x", "port_grid_y"})
         EXPECT_TRUE(params.hasParam(name)) << name;
     EXPECT_TRUE(params.setParam("rotation_samples", "91"));
     EXPECT_TRUE(params.setParam("port_grid_x", "11"));
@@ -284,7 +287,8 @@ TEST(MultiTargetInsertionPlanner, RefusesWhatItCannotPlan)
     EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::INVALID_GOAL);
 
     // A target beyond the tissue (the space's bounds): every port searched, no plan, a reason.
-    example.pdef->setGoal(std::make_shared<MultiTargetGoal>(example.si, std::vector<Eigen::Vector3d>{{0.5, 0.5, 2.5}}, 0.0));
+    example.pdef->setGoal(
+        std::make_shared<MultiTargetGoal>(example.si, std::vector<Eigen::Vector3d>{{0.5, 0.5, 2.5}}, 0.0));
     example.planner->clear();
     example.planner->setPortRegion(PortGrid{0.0, 0.1, 0.0, 0.1, 0.0, 3, 3});
     EXPECT_EQ(example.planner->solve(10.0), ob::PlannerStatus::ABORT);

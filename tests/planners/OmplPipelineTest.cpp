@@ -76,8 +76,8 @@ namespace
                                                                          std::vector<TriangleMesh>{});
                 ss.setStateValidityChecker(
                     std::make_shared<EnvironmentValidityChecker>(si, environment, 0.0, problem.ports.z));
-                si->setMotionValidator(
-                    std::make_shared<ArcMotionValidator>(si, std::make_shared<FclArcValidator>(environment, 0.0, 1e-4)));
+                si->setMotionValidator(std::make_shared<ArcMotionValidator>(
+                    si, std::make_shared<FclArcValidator>(environment, 0.0, 1e-4)));
             }
             else
                 ss.setStateValidityChecker([](const ob::State *) { return true; });
@@ -123,7 +123,9 @@ namespace
                                             problem.tissue->max);
             EXPECT_TRUE(report.ok) << what << ":\n" << report.failures;
             EXPECT_NEAR(report.inserted, damageOf(path), 1e-9) << what;
-            EXPECT_TRUE(ss.getProblemDefinition()->getGoal()->isSatisfied(path.getState(unsigned(path.getStateCount() - 1)))) << what;
+            EXPECT_TRUE(
+                ss.getProblemDefinition()->getGoal()->isSatisfied(path.getState(unsigned(path.getStateCount() - 1))))
+                << what;
             EXPECT_TRUE(path.check()) << what;
         }
     };
@@ -146,7 +148,8 @@ TEST_P(OmplPipeline, SimplifySolutionKeepsEveryTargetAndTheDamage)
     EXPECT_NEAR(before.length(), plan.tissueDamage, 1e-9);  // OMPL's length, as the Benchmark records it
     pipeline.expectExecutable(before, "before");
     const replay::Report library = testing_support::replayLibraryPlan(
-        plan, replay::worldFromProblem(nlohmann::json::parse(problemToJson(pipeline.problem)), NEEDLEPLAN_SOURCE_DIR "/examples"));
+        plan, replay::worldFromProblem(nlohmann::json::parse(problemToJson(pipeline.problem)),
+                                       NEEDLEPLAN_SOURCE_DIR "/examples"));
     EXPECT_TRUE(library.ok) << library.summary();
 
     pipeline.ss.simplifySolution();
@@ -182,12 +185,12 @@ TEST_P(OmplPipeline, EachPathSimplifierOperationKeepsThePlan)
 
 INSTANTIATE_TEST_SUITE_P(
     Problems, OmplPipeline,
-    testing::Values(PipelineCase{"ExampleOne", [] { return readProblemFile(examplePath("paper_example1.json")); }, false},
-                    PipelineCase{"ExampleTwoWithFcl", [] { return readProblemFile(examplePath("paper_example2.json")); },
-                                 true},
-                    PipelineCase{"FiveRandomTargets", fiveRandomTargets, false},
-                    PipelineCase{"IntermediateTurnRing", [] { return readProblemFile(examplePath("ring_of_spheres.json")); },
-                                 true}),
+    testing::Values(
+        PipelineCase{"ExampleOne", [] { return readProblemFile(examplePath("paper_example1.json")); }, false},
+        PipelineCase{"ExampleTwoWithFcl", [] { return readProblemFile(examplePath("paper_example2.json")); }, true},
+        PipelineCase{"FiveRandomTargets", fiveRandomTargets, false},
+        PipelineCase{"IntermediateTurnRing", [] { return readProblemFile(examplePath("ring_of_spheres.json")); },
+                     true}),
     [](const testing::TestParamInfo<PipelineCase> &info) { return info.param.name; });
 
 TEST(OmplPipelineOnly, ACostThresholdStopsAtTheFirstGoodEnoughPlan)

@@ -27,7 +27,8 @@ TEST(SequentialTargetsPlanner, ExtendsAStockControlPlannerToTwoTargetsThroughOne
 {
     testing_support::quietOmpl();
     ompl::RNG::setSeed(11);
-    auto space = testing_support::needleSpace(1.5, false, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
+    auto space =
+        testing_support::needleSpace(1.5, false, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
     const oc::SpaceInformationPtr controlSi = testing_support::controlSpaceInformation(space, 0.02, 25);
 
     const std::vector<Eigen::Vector3d> targets{{0.2, 0.1, 0.9}, {0.05, 0.25, 1.1}};

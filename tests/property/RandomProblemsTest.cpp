@@ -89,12 +89,14 @@ namespace
             if (integer(0, 2) == 0)
             {
                 const Eigen::Vector3d lo(uniform(0, 0.9), uniform(0, 0.9), uniform(0.1, depth - 0.1));
-                const Eigen::Vector3d hi = lo + Eigen::Vector3d(uniform(0.02, 0.3), uniform(0.02, 0.3), uniform(0.02, 0.3));
+                const Eigen::Vector3d hi =
+                    lo + Eigen::Vector3d(uniform(0.02, 0.3), uniform(0.02, 0.3), uniform(0.02, 0.3));
                 auto outside = [&](const Eigen::Vector3d &t) {
                     return ((t.array() < lo.array() - 0.01) || (t.array() > hi.array() + 0.01)).any();
                 };
                 if (clearOf(targets, outside))
-                    p["obstacles"].push_back({{"type", "box"}, {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
+                    p["obstacles"].push_back(
+                        {{"type", "box"}, {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
             }
             return p;
         }

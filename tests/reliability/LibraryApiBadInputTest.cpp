@@ -105,9 +105,12 @@ TEST_P(ThrowsNamingTheCause, OneLine)
 INSTANTIATE_TEST_SUITE_P(
     LibraryApi, ThrowsNamingTheCause,
     ::testing::Values(
-        ThrowingCase{"SolveNaNRadius", [] { solveProblem(with([](Problem &p) { p.radius = kNaN; })); }, "needle.radius"},
-        ThrowingCase{"SolveNegativeRadius", [] { solveProblem(with([](Problem &p) { p.radius = -1; })); }, "needle.radius"},
-        ThrowingCase{"SolveInfiniteRadius", [] { solveProblem(with([](Problem &p) { p.radius = kInf; })); }, "needle.radius"},
+        ThrowingCase{"SolveNaNRadius", [] { solveProblem(with([](Problem &p) { p.radius = kNaN; })); },
+                     "needle.radius"},
+        ThrowingCase{"SolveNegativeRadius", [] { solveProblem(with([](Problem &p) { p.radius = -1; })); },
+                     "needle.radius"},
+        ThrowingCase{"SolveInfiniteRadius", [] { solveProblem(with([](Problem &p) { p.radius = kInf; })); },
+                     "needle.radius"},
         ThrowingCase{"SolveNoTargets", [] { solveProblem(with([](Problem &p) { p.targets.clear(); })); }, "targets"},
         ThrowingCase{"SolveSeventeenTargets",
                      [] { solveProblem(with([](Problem &p) { p.targets.assign(17, Eigen::Vector3d(0.5, 0.5, 1)); })); },
@@ -129,7 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
                      [] { solveProblem(with([](Problem &p) { p.targets[1] = Eigen::Vector3d(kNaN, 0, 1); })); },
                      "targets[1]"},
         ThrowingCase{"SolveEmptyGrid", [] { solveProblem(with([](Problem &p) { p.ports.nx = 0; })); }, "ports"},
-        ThrowingCase{"SolveInvertedPortRange", [] { solveProblem(with([](Problem &p) { p.ports.xMin = 2; })); }, "ports"},
+        ThrowingCase{"SolveInvertedPortRange", [] { solveProblem(with([](Problem &p) { p.ports.xMin = 2; })); },
+                     "ports"},
         ThrowingCase{"SolveNaNSkin", [] { solveProblem(with([](Problem &p) { p.ports.z = kNaN; })); }, "ports"},
         ThrowingCase{"SolveZeroRotations", [] { solveProblem(with([](Problem &p) { p.rotationSamples = 0; })); },
                      "search.rotation_samples"},
@@ -140,19 +144,28 @@ INSTANTIATE_TEST_SUITE_P(
         ThrowingCase{"SolveNaNTolerance", [] { solveProblem(with([](Problem &p) { p.collisionTolerance = kNaN; })); },
                      "search.collision_tolerance"},
         ThrowingCase{"SolveZeroRadiusSphere",
-                     [] { solveProblem(with([](Problem &p) { p.spheres.push_back({Eigen::Vector3d(0, 0, 1), 0.0}); })); },
+                     [] {
+                         solveProblem(with([](Problem &p) { p.spheres.push_back({Eigen::Vector3d(0, 0, 1), 0.0}); }));
+                     },
                      "spheres[0]"},
-        ThrowingCase{"SolveNaNSphere",
-                     [] { solveProblem(with([](Problem &p) { p.spheres.push_back({Eigen::Vector3d(kNaN, 0, 1), 0.1}); })); },
-                     "spheres[0]"},
+        ThrowingCase{
+            "SolveNaNSphere",
+            [] { solveProblem(with([](Problem &p) {
+                     p.spheres.push_back({Eigen::Vector3d(kNaN, 0, 1), 0.1});
+                 })); },
+            "spheres[0]"},
         ThrowingCase{"SolveInvertedBox",
                      [] {
-                         solveProblem(with([](Problem &p) { p.boxes.push_back({Eigen::Vector3d(1, 1, 1), Eigen::Vector3d::Zero()}); }));
+                         solveProblem(with([](Problem &p) {
+                             p.boxes.push_back({Eigen::Vector3d(1, 1, 1), Eigen::Vector3d::Zero()});
+                         }));
                      },
                      "boxes[0]"},
         ThrowingCase{"SolveInfiniteTissue",
                      [] {
-                         solveProblem(with([](Problem &p) { p.tissue = AlignedBox{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(kInf)}; }));
+                         solveProblem(with([](Problem &p) {
+                             p.tissue = AlignedBox{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(kInf)};
+                         }));
                      },
                      "tissue"},
         ThrowingCase{"ParseEmptyText", [] { parseProblem(""); }, "malformed JSON"},
@@ -179,22 +192,41 @@ INSTANTIATE_TEST_SUITE_P(
                      [] { readMeshFile(scratchFile("triangle.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")); },
                      "not a closed surface"},
         ThrowingCase{"MeshNaNVertex",
-                     [] { readMeshFile(scratchFile("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n")); },
+                     [] {
+                         readMeshFile(scratchFile(
+                             "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n"));
+                     },
                      "nan.obj"},
         ThrowingCase{"StateSpaceZeroRadius", [] { NeedleStateSpace space(0.0); }, "radius"},
         ThrowingCase{"StateSpaceNaNRadius", [] { NeedleStateSpace space(kNaN); }, "radius"},
         ThrowingCase{"StateSpaceInfiniteRadius", [] { NeedleStateSpace space(kInf); }, "radius"},
         ThrowingCase{"GoalWithoutTargets", [] { MultiTargetGoal goal(needleSi(), {}, 0.0); }, "at least one target"},
-        ThrowingCase{"GoalNaNTarget", [] { MultiTargetGoal goal(needleSi(), {{kNaN, 0, 1}}, 0.0); }, "finite"},
-        ThrowingCase{"GoalNegativeTolerance", [] { MultiTargetGoal goal(needleSi(), {{0.5, 0.5, 1}}, -1.0); }, "tolerance"},
-        ThrowingCase{"GoalNaNTolerance", [] { MultiTargetGoal goal(needleSi(), {{0.5, 0.5, 1}}, kNaN); }, "tolerance"},
+        ThrowingCase{"GoalNaNTarget",
+                     [] {
+                         MultiTargetGoal goal(needleSi(), {{kNaN, 0, 1}}, 0.0);
+                     },
+                     "finite"},
+        ThrowingCase{"GoalNegativeTolerance",
+                     [] {
+                         MultiTargetGoal goal(needleSi(), {{0.5, 0.5, 1}}, -1.0);
+                     },
+                     "tolerance"},
+        ThrowingCase{"GoalNaNTolerance",
+                     [] {
+                         MultiTargetGoal goal(needleSi(), {{0.5, 0.5, 1}}, kNaN);
+                     },
+                     "tolerance"},
         ThrowingCase{"FclNoEnvironment", [] { FclArcValidator v(nullptr, 0.0, 1e-3); }, "environment"},
         ThrowingCase{"FclNegativeNeedle", [] { FclArcValidator v(emptyWorld(), -1.0, 1e-3); }, "needle radius"},
         ThrowingCase{"FclNaNNeedle", [] { FclArcValidator v(emptyWorld(), kNaN, 1e-3); }, "needle radius"},
         ThrowingCase{"FclZeroTolerance", [] { FclArcValidator v(emptyWorld(), 0.0, 0.0); }, "tolerance"},
         ThrowingCase{"FclInfiniteTolerance", [] { FclArcValidator v(emptyWorld(), 0.0, kInf); }, "tolerance"},
         ThrowingCase{"SearchWithoutTargets", [] { MultiTargetSearch s(1.5, {}, nullptr, {}); }, "targets"},
-        ThrowingCase{"SearchNaNRadius", [] { MultiTargetSearch s(kNaN, {{0.5, 0.5, 1}}, nullptr, {}); }, "radius"},
+        ThrowingCase{"SearchNaNRadius",
+                     [] {
+                         MultiTargetSearch s(kNaN, {{0.5, 0.5, 1}}, nullptr, {});
+                     },
+                     "radius"},
         ThrowingCase{"SearchZeroRotations",
                      [] {
                          SearchSettings settings;
@@ -232,7 +264,8 @@ namespace
         {
             std::string text = "{\n";
             for (std::size_t i = 0; i < members_.size(); ++i)
-                text += "  \"" + members_[i].first + "\": " + members_[i].second + (i + 1 < members_.size() ? ",\n" : "\n");
+                text +=
+                    "  \"" + members_[i].first + "\": " + members_[i].second + (i + 1 < members_.size() ? ",\n" : "\n");
             return text + "}\n";
         }
 
@@ -313,8 +346,12 @@ namespace
              "field 'needle.radius'"},
             {"RadiusNegative", fileWith("needle", R"({"radius": -1.5})").str(), [](Problem &p) { p.radius = -1.5; },
              "field 'needle.radius'"},
-            {"RadiusOverflowsToInfinity", fileWith("needle", R"({"radius": 1e999})").str(),
-             [](Problem &p) { p.radius = kInf; }, "field 'needle.radius'", {}, false},
+            {"RadiusOverflowsToInfinity",
+             fileWith("needle", R"({"radius": 1e999})").str(),
+             [](Problem &p) { p.radius = kInf; },
+             "field 'needle.radius'",
+             {},
+             false},
             {"TargetsEmpty", fileWith("targets", "[]").str(), [](Problem &p) { p.targets.clear(); }, "field 'targets'"},
             {"CoincidentTargets", fileWith("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 1.4], [0.3, 0.65, 1.5]])").str(),
              [](Problem &p) { p.targets[2] = p.targets[0]; }, "field 'targets[2]"},
@@ -326,9 +363,15 @@ namespace
              },
              "field 'targets[1]"},
             {"TargetOnSkinPlane", fileWith("targets", R"([[0.3, 0.65, 1.5], [0.4, 0.3, 0.0]])").str(),
-             [](Problem &p) { p.targets = {{0.3, 0.65, 1.5}, {0.4, 0.3, 0.0}}; }, "field 'targets[1]"},
+             [](Problem &p) {
+                 p.targets = {{0.3, 0.65, 1.5}, {0.4, 0.3, 0.0}};
+             },
+             "field 'targets[1]"},
             {"TargetBelowSkin", fileWith("targets", R"([[0.3, 0.65, -0.5]])").str(),
-             [](Problem &p) { p.targets = {{0.3, 0.65, -0.5}}; }, "field 'targets[0]"},
+             [](Problem &p) {
+                 p.targets = {{0.3, 0.65, -0.5}};
+             },
+             "field 'targets[0]"},
             {"PortRangeInverted", fileWith("ports", R"({"x": [1.0, 0.0], "y": [0, 1], "z": 0, "grid": [5, 5]})").str(),
              [](Problem &p) { std::swap(p.ports.xMin, p.ports.xMax); }, "field 'ports.x'"},
             {"EmptyPortRangeWithManyPorts",
@@ -347,7 +390,9 @@ namespace
             {"RotationSamplesZero", fileWith("search", R"({"rotation_samples": 0})").str(),
              [](Problem &p) { p.rotationSamples = 0; }, "field 'search.rotation_samples'"},
             {"ExhaustiveNineTargets",
-             fileWith("targets", kNineTargets).set("search", R"({"rotation_samples": 12, "order_search": "exhaustive"})").str(),
+             fileWith("targets", kNineTargets)
+                 .set("search", R"({"rotation_samples": 12, "order_search": "exhaustive"})")
+                 .str(),
              [](Problem &p) {
                  p.targets = lineOfTargets(9);
                  p.rotationSamples = 12;
@@ -366,7 +411,8 @@ namespace
              "field 'search.order_search'"},
             {"SeventeenTargets", fileWith("targets", lineOfTargetsText(17)).str(),
              [](Problem &p) { p.targets = lineOfTargets(17); }, "field 'targets'"},
-            {"IntermediateTurnsTooMany", fileWith("search", R"({"rotation_samples": 12, "intermediate_turns": 4})").str(),
+            {"IntermediateTurnsTooMany",
+             fileWith("search", R"({"rotation_samples": 12, "intermediate_turns": 4})").str(),
              [](Problem &p) {
                  p.rotationSamples = 12;
                  p.intermediateTurns = 4;
@@ -423,20 +469,32 @@ namespace
              "field 'search.rotation_samples'"},
             {"SphereNegativeRadius",
              fileWith("obstacles", R"([{"type": "sphere", "center": [0.25, 0.25, 0.25], "radius": -0.15}])").str(),
-             [](Problem &p) { p.spheres.push_back({Eigen::Vector3d(0.25, 0.25, 0.25), -0.15}); },
-             "field 'obstacles[0].radius'", {"obstacles[0]", "spheres[0]"}},
+             [](Problem &p) {
+                 p.spheres.push_back({Eigen::Vector3d(0.25, 0.25, 0.25), -0.15});
+             },
+             "field 'obstacles[0].radius'",
+             {"obstacles[0]", "spheres[0]"}},
             {"TargetInsideSphere",
              fileWith("obstacles", R"([{"type": "sphere", "center": [0.4, 0.3, 1.4], "radius": 0.05}])").str(),
-             [](Problem &p) { p.spheres.push_back({Eigen::Vector3d(0.4, 0.3, 1.4), 0.05}); }, "field 'targets[1]",
+             [](Problem &p) {
+                 p.spheres.push_back({Eigen::Vector3d(0.4, 0.3, 1.4), 0.05});
+             },
+             "field 'targets[1]",
              {"obstacles[0]", "spheres[0]"}},
             {"BoxMinNotBelowMax",
              fileWith("obstacles", R"([{"type": "box", "min": [0.1, 0.1, 0.3], "max": [0.2, 0.2, 0.2]}])").str(),
-             [](Problem &p) { p.boxes.push_back({Eigen::Vector3d(0.1, 0.1, 0.3), Eigen::Vector3d(0.2, 0.2, 0.2)}); },
-             "field 'obstacles[0]'", {"obstacles[0]", "boxes[0]"}},
+             [](Problem &p) {
+                 p.boxes.push_back({Eigen::Vector3d(0.1, 0.1, 0.3), Eigen::Vector3d(0.2, 0.2, 0.2)});
+             },
+             "field 'obstacles[0]'",
+             {"obstacles[0]", "boxes[0]"}},
             {"BoxHoldingATarget",
              fileWith("obstacles", R"([{"type": "box", "min": [0.2, 0.2, 1.0], "max": [0.5, 0.5, 1.45]}])").str(),
-             [](Problem &p) { p.boxes.push_back({Eigen::Vector3d(0.2, 0.2, 1.0), Eigen::Vector3d(0.5, 0.5, 1.45)}); },
-             "field 'targets[1]", {"obstacles[0]", "boxes[0]"}},
+             [](Problem &p) {
+                 p.boxes.push_back({Eigen::Vector3d(0.2, 0.2, 1.0), Eigen::Vector3d(0.5, 0.5, 1.45)});
+             },
+             "field 'targets[1]",
+             {"obstacles[0]", "boxes[0]"}},
             {"MeshFileOpenSurface",
              fileWith("obstacles", R"([{"type": "mesh", "file": ")" + meshPath("open_cube.obj") + R"("}])").str(),
              [](Problem &p) {
@@ -444,14 +502,18 @@ namespace
                  open.mesh.triangles.pop_back();
                  p.meshes.push_back(open);
              },
-             "is not a closed surface", {}, false},
+             "is not a closed surface",
+             {},
+             false},
             {"MeshHoldingATarget",
-             fileWith("obstacles", R"([{"type": "mesh", "file": ")" + meshPath("cube_around_target2.obj") + R"("}])").str(),
+             fileWith("obstacles", R"([{"type": "mesh", "file": ")" + meshPath("cube_around_target2.obj") + R"("}])")
+                 .str(),
              [](Problem &p) {
                  const std::string file = meshPath("cube_around_target2.obj");
                  p.meshes.push_back({file, readMeshFile(file)});
              },
-             "field 'targets[1] (0.4, 0.3, 1.4)': lies inside obstacles[0]", {"obstacles[0]", "meshes[0]"}},
+             "field 'targets[1] (0.4, 0.3, 1.4)': lies inside obstacles[0]",
+             {"obstacles[0]", "meshes[0]"}},
             {"NegativeNeedleDiameter", fileWith("needle", R"({"radius": 1.5, "diameter": -0.1})").str(),
              [](Problem &p) { p.needleDiameter = -0.1; }, "field 'needle.diameter'"},
             {"NegativeLimit", fileWith("limits", R"({"max_depth": -1})").str(),
@@ -465,21 +527,27 @@ namespace
                  p.collisionTolerance = 1e-9;
              },
              "field 'search.collision_tolerance'"},
-            {"HugeCollisionTolerance", fileWith("search", R"({"rotation_samples": 11, "collision_tolerance": 1})").str(),
+            {"HugeCollisionTolerance",
+             fileWith("search", R"({"rotation_samples": 11, "collision_tolerance": 1})").str(),
              [](Problem &p) {
                  p.rotationSamples = 11;
                  p.collisionTolerance = 1.0;
              },
              "field 'search.collision_tolerance'"},
             {"TissueMinNotBelowMax", fileWith("tissue", R"({"min": [0, 0, 0], "max": [1, 1, 0]})").str(),
-             [](Problem &p) { p.tissue = AlignedBox{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0)}; },
+             [](Problem &p) {
+                 p.tissue = AlignedBox{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0)};
+             },
              "field 'tissue'"},
-            {"ReferenceOrderNotATargetNumber", fileWith("reference", R"({"order": [1e300, 1, 3]})").str(),
+            {"ReferenceOrderNotATargetNumber",
+             fileWith("reference", R"({"order": [1e300, 1, 3]})").str(),
              [](Problem &p) {
                  p.reference = PublishedReference{};
                  p.reference->order = {0, 1, 3};
              },
-             "field 'reference.order[0]'", {}, false},
+             "field 'reference.order[0]'",
+             {},
+             false},
         };
     }
 
@@ -604,7 +672,8 @@ TEST(LibraryApi, ThePlannerRefusesWhatItCannotUseWithAnOmplStatus)
     EXPECT_EQ(planner.solve(1.0), ob::PlannerStatus::INVALID_GOAL);  // no goal at all
     pdef->setGoal(std::make_shared<MultiTargetGoal>(si, std::vector<Eigen::Vector3d>{{0.5, 0.5, 1}}, 0.0));
     EXPECT_EQ(planner.solve(1.0), ob::PlannerStatus::INVALID_START);  // no port region, no start states
-    pdef->setGoal(std::make_shared<MultiTargetGoal>(si, std::vector<Eigen::Vector3d>(8, Eigen::Vector3d(0.5, 0.5, 1)), 0.0));
+    pdef->setGoal(
+        std::make_shared<MultiTargetGoal>(si, std::vector<Eigen::Vector3d>(8, Eigen::Vector3d(0.5, 0.5, 1)), 0.0));
     planner.clear();
     EXPECT_EQ(planner.solve(1.0), ob::PlannerStatus::INVALID_GOAL);  // eight targets
 }

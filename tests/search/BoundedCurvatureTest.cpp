@@ -113,7 +113,8 @@ TEST(BoundedCurvature, TurningPointsHoldTheMinimumOfADenseScan)
         insertion.reachable = true;
         insertion.arc = Arc::fromTip(start, radius, trial % 5 == 0 ? 0.0 : kPi * unit(rng));
         insertion.straight = trial % 3 == 0 ? 0.0 : 2.0 * radius * unit(rng);
-        const Eigen::Vector3d target = 3.0 * radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        const Eigen::Vector3d target =
+            3.0 * radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
         const double upTo = insertion.endParam() * (trial % 4 == 0 ? unit(rng) : 1.0);
         const double dense = denseMinimum(insertion, upTo, target, 4000);
         const double found = candidateMinimum(insertion, upTo, target);
@@ -171,9 +172,11 @@ TEST(BoundedCurvature, NeverWorseThanConstantCurvatureAtAnyPort)
         const Problem curved = bounded(constant);
         const AnalyticArcValidator validator(0.0, constant.tissue, constant.spheres, constant.radius);
         const SearchResult paper =
-            MultiTargetSearch(constant.radius, constant.targets, &validator, searchSettingsFor(constant, 1)).run(constant.ports);
+            MultiTargetSearch(constant.radius, constant.targets, &validator, searchSettingsFor(constant, 1))
+                .run(constant.ports);
         const SearchResult free =
-            MultiTargetSearch(curved.radius, curved.targets, &validator, searchSettingsFor(curved, 1)).run(curved.ports);
+            MultiTargetSearch(curved.radius, curved.targets, &validator, searchSettingsFor(curved, 1))
+                .run(curved.ports);
         ASSERT_EQ(paper.maps.perOrder.size(), free.maps.perOrder.size());
         for (std::size_t o = 0; o < paper.maps.perOrder.size(); ++o)
             for (std::size_t p = 0; p < constant.ports.size(); ++p)
@@ -268,7 +271,8 @@ TEST(BoundedCurvature, ATemplateHoldsTheFirstHeading)
         SearchSettings settings = searchSettingsFor(problem, 1);
         settings.entryHeading = Eigen::Vector3d::UnitZ();
         const AnalyticArcValidator validator(0.0, problem.tissue, problem.spheres, problem.radius);
-        const SearchResult held = MultiTargetSearch(problem.radius, problem.targets, &validator, settings).run(problem.ports);
+        const SearchResult held =
+            MultiTargetSearch(problem.radius, problem.targets, &validator, settings).run(problem.ports);
         if (!held.best)
             continue;
         ++plans;
@@ -277,7 +281,8 @@ TEST(BoundedCurvature, ATemplateHoldsTheFirstHeading)
         expectReplays(plan, problem);
         // Never better than a free heading, which may choose the same one.
         const SearchResult free =
-            MultiTargetSearch(problem.radius, problem.targets, &validator, searchSettingsFor(problem, 1)).run(problem.ports);
+            MultiTargetSearch(problem.radius, problem.targets, &validator, searchSettingsFor(problem, 1))
+                .run(problem.ports);
         ASSERT_TRUE(free.best);
         EXPECT_LE(free.best->damage(), held.best->damage() + 1e-12);
         settings.steering = Steering::ConstantCurvature;

@@ -31,7 +31,8 @@ namespace
         SCOPED_TRACE(what);
         const AnalyticArcValidator validator(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
         settings.fastEnumeration = false;
-        const SearchResult plain = MultiTargetSearch(problem.radius, problem.targets, &validator, settings).run(problem.ports);
+        const SearchResult plain =
+            MultiTargetSearch(problem.radius, problem.targets, &validator, settings).run(problem.ports);
         settings.fastEnumeration = true;
         const MultiTargetSearch fastSearch(problem.radius, problem.targets, &validator, settings);
         const SearchResult fast = fastSearch.run(problem.ports);

@@ -110,7 +110,8 @@ TEST(IntermediateTurns, MoreTurnsNeverCostDamageAndEveryPlanReplays)
     }
     EXPECT_GE(feasible, 30);
     EXPECT_GT(improved, 0);  // turns do shorten paths
-    std::cout << "[ INFO     ] " << improved << " plans shortened and " << rescued << " problems made feasible by turns\n";
+    std::cout << "[ INFO     ] " << improved << " plans shortened and " << rescued
+              << " problems made feasible by turns\n";
 }
 
 TEST(IntermediateTurns, BranchAndBoundAgreesWithBruteForce)

@@ -30,7 +30,8 @@ namespace
 
     const Solution &example1()
     {
-        static const Solution solution = solveProblem(parseProblem(example1WithObstacles(nlohmann::json::array()).dump()), 2);
+        static const Solution solution =
+            solveProblem(parseProblem(example1WithObstacles(nlohmann::json::array()).dump()), 2);
         return solution;
     }
 
@@ -119,8 +120,9 @@ TEST(Obstacles, TheVesselExampleClearsTheVesselWithTheNeedlesDiameter)
     EXPECT_EQ(world.needleRadius, 0.01);
     // Both optima move, the paper pattern's and the tree of arcs', and both new plans clear the
     // vessels; each unobstructed optimum would pierce one.
-    for (const auto &[plan, unobstructed] : {std::pair<const Plan *, const Plan *>{&solution.patternPlan, &example1().plan},
-                                            std::pair<const Plan *, const Plan *>{&solution.plan, &example1Tree().plan}})
+    for (const auto &[plan, unobstructed] :
+         {std::pair<const Plan *, const Plan *>{&solution.patternPlan, &example1().plan},
+          std::pair<const Plan *, const Plan *>{&solution.plan, &example1Tree().plan}})
     {
         ASSERT_TRUE(plan->feasible);
         EXPECT_GT(plan->tissueDamage, unobstructed->tissueDamage);

@@ -28,7 +28,8 @@ TEST(TreeOfArcs, ExampleOneBranchesTwiceFromTheFirstArcWithLessDamage)
     EXPECT_EQ(chain.parent(1), 0);
     EXPECT_EQ(chain.parent(2), 0);
     EXPECT_EQ(tree.turns, 3);  // two spins and the spin back past the second arc's
-    const replay::Report report = replayLibraryPlan(tree, replay::worldFromProblemFile(examplePath("paper_example1.json")));
+    const replay::Report report =
+        replayLibraryPlan(tree, replay::worldFromProblemFile(examplePath("paper_example1.json")));
     EXPECT_TRUE(report.ok) << report.summary();
     EXPECT_NEAR(report.tissueDamage, tree.tissueDamage, 1e-12);
 }
@@ -53,7 +54,8 @@ TEST(TreeOfArcs, NeverWorseThanThePatternOnEveryPortAndOrder)
     for (std::size_t o = 0; o < tree.search.maps.perOrder.size(); ++o)
         for (std::size_t p = 0; p < tree.search.maps.minimum.size(); ++p)
             EXPECT_LE(tree.search.maps.perOrder[o][p], paper.search.maps.perOrder[o][p]);
-    const replay::Report report = replayLibraryPlan(tree.plan, replay::worldFromProblemFile(examplePath("paper_example2.json")));
+    const replay::Report report =
+        replayLibraryPlan(tree.plan, replay::worldFromProblemFile(examplePath("paper_example2.json")));
     EXPECT_TRUE(report.ok) << report.summary();
 }
 

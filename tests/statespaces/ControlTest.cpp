@@ -62,7 +62,8 @@ namespace
 
 TEST(NeedleStatePropagator, AgreesWithTheSteeringFunction)
 {
-    auto space = testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
+    auto space =
+        testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
     const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     NeedleStatePropagator propagator(si);
     RandomGeometry random(41);
@@ -95,7 +96,8 @@ TEST(NeedleStatePropagator, AgreesWithTheSteeringFunction)
 
 TEST(NeedleStatePropagator, IsExactForCombinedSpinAndInsertion)
 {
-    auto space = testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
+    auto space =
+        testing_support::needleSpace(kRadius, false, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
     const oc::SpaceInformationPtr si = testing_support::controlSpaceInformation(space);
     NeedleStatePropagator propagator(si);
     RandomGeometry random(42);
@@ -113,7 +115,8 @@ TEST(NeedleStatePropagator, IsExactForCombinedSpinAndInsertion)
         propagator.propagate(from.get(), control, duration, once.get());
         propagator.propagate(from.get(), control, 0.4 * duration, twice.get());
         propagator.propagate(twice.get(), control, 0.6 * duration, twice.get());
-        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(once.get()), NeedleStateSpace::getTipFrame(twice.get())), 1e-12);
+        EXPECT_LT(frameGap(NeedleStateSpace::getTipFrame(once.get()), NeedleStateSpace::getTipFrame(twice.get())),
+                  1e-12);
         Eigen::Vector3d p = start.position(), t = start.heading(), b = start.bevel();
         replayControl(p, t, b, u[0], u[1], duration);
         EXPECT_LT((NeedleStateSpace::getTipFrame(once.get()).position() - p).norm(), 1e-3);
@@ -183,10 +186,11 @@ TEST_P(StockControlPlanner, ReachesASingleTarget)
 
 INSTANTIATE_TEST_SUITE_P(
     OmplControlPlanners, StockControlPlanner,
-    ::testing::Values(NamedPlanner{"RRT", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::RRT>(si); }},
-                      NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 1500, true},
-                      NamedPlanner{"KPIECE1",
-                                   [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::KPIECE1>(si); }},
-                      NamedPlanner{"EST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::EST>(si); }},
-                      NamedPlanner{"PDST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::PDST>(si); }}),
+    ::testing::Values(
+        NamedPlanner{"RRT", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::RRT>(si); }},
+        NamedPlanner{"SST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::SST>(si); }, 1500,
+                     true},
+        NamedPlanner{"KPIECE1", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::KPIECE1>(si); }},
+        NamedPlanner{"EST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::EST>(si); }},
+        NamedPlanner{"PDST", [](const oc::SpaceInformationPtr &si) { return std::make_shared<oc::PDST>(si); }}),
     [](const ::testing::TestParamInfo<NamedPlanner> &info) { return std::string(info.param.name); });

@@ -50,12 +50,14 @@ TEST_P(NeedleSpaceTest, PassesOmplSanityChecks)
 TEST_P(NeedleSpaceTest, EachDisabledSanityCheckReallyCannotHold)
 {
     space_->setup();
-    const unsigned disabled = ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC | ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY |
+    const unsigned disabled = ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC |
+                              ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY |
                               ob::StateSpace::STATESPACE_DISTANCE_BOUND | ob::StateSpace::STATESPACE_INTERPOLATION;
     // OMPL's sanityChecks() leaks the states it allocated when it throws: not ours to report.
     const testing_support::LeakCheckPause pause;
-    for (unsigned check : {ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC, ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY,
-                           ob::StateSpace::STATESPACE_DISTANCE_BOUND, ob::StateSpace::STATESPACE_INTERPOLATION})
+    for (unsigned check :
+         {ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC, ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY,
+          ob::StateSpace::STATESPACE_DISTANCE_BOUND, ob::StateSpace::STATESPACE_INTERPOLATION})
     {
         // Duty-cycled, almost every pair is joined by its shortest CS path, so OMPL's random
         // pairs seldom break the bound or the triangle inequality; neither is guaranteed (a point
@@ -156,7 +158,8 @@ TEST_P(NeedleSpaceTest, DegenerateHeadingsGiveFiniteConnections)
     for (const Eigen::Vector3d &heading : axes)
         for (const Eigen::Vector3d &toward : axes)
         {
-            NeedleStateSpace::setTipFrame(a.get(), TipFrame(Eigen::Vector3d::Zero(), heading, heading.unitOrthogonal()));
+            NeedleStateSpace::setTipFrame(a.get(),
+                                          TipFrame(Eigen::Vector3d::Zero(), heading, heading.unitOrthogonal()));
             NeedleStateSpace::setTipFrame(b.get(), TipFrame(0.8 * toward, toward, toward.unitOrthogonal()));
             const double d = space_->distance(a.get(), b.get());
             EXPECT_TRUE(std::isfinite(d)) << heading.transpose() << " -> " << toward.transpose();
@@ -176,4 +179,6 @@ TEST(NeedleStateSpace, RejectsABadRadius)
 }
 
 INSTANTIATE_TEST_SUITE_P(FixedAndDutyCycled, NeedleSpaceTest, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool> &info) { return info.param ? "DutyCycled" : "FixedRadius"; });
+                         [](const ::testing::TestParamInfo<bool> &info) {
+                             return info.param ? "DutyCycled" : "FixedRadius";
+                         });

@@ -44,8 +44,9 @@ namespace testing_support
         {
             const needleplan::ChainArc &x = a->arcs[k], &y = b->arcs[k];
             if (x.target != y.target || x.startsOn != y.startsOn || !sameBits(x.turnParam, y.turnParam) ||
-                !sameBits(x.spin, y.spin) || !sameBits(x.straight, y.straight) || !sameBits(x.arc.center, y.arc.center) ||
-                !sameBits(x.arc.e1, y.arc.e1) || !sameBits(x.arc.e2, y.arc.e2) || !sameBits(x.arc.radius, y.arc.radius) ||
+                !sameBits(x.spin, y.spin) || !sameBits(x.straight, y.straight) ||
+                !sameBits(x.arc.center, y.arc.center) || !sameBits(x.arc.e1, y.arc.e1) ||
+                !sameBits(x.arc.e2, y.arc.e2) || !sameBits(x.arc.radius, y.arc.radius) ||
                 !sameBits(x.arc.angle, y.arc.angle))
                 return "arc " + std::to_string(k);
         }

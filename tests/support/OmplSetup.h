@@ -64,7 +64,8 @@ namespace testing_support
         rrt->setGoalBias(0.2);
         ss.setPlanner(rrt);
         std::size_t iterations = 0;
-        return ss.solve(ompl::base::PlannerTerminationCondition([&iterations, budget] { return ++iterations > budget; }));
+        return ss.solve(
+            ompl::base::PlannerTerminationCondition([&iterations, budget] { return ++iterations > budget; }));
     }
 
     inline void quietOmpl()

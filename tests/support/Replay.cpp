@@ -119,7 +119,8 @@ namespace replay
             double d = 1e300;
             for (std::size_t c = 0; c < mesh.boxes.size(); ++c)
             {
-                const Eigen::Vector3d outside = (mesh.boxes[c].first - p).cwiseMax(p - mesh.boxes[c].second).cwiseMax(0.0);
+                const Eigen::Vector3d outside =
+                    (mesh.boxes[c].first - p).cwiseMax(p - mesh.boxes[c].second).cwiseMax(0.0);
                 if (outside.norm() >= d)
                     continue;
                 for (std::size_t i = c * 3 * ChunkedMesh::kChunk; i + 2 < mesh.end(c); i += 3)
@@ -205,7 +206,8 @@ namespace replay
 
         bool endsWith(const std::string &text, const std::string &suffix)
         {
-            return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+            return text.size() >= suffix.size() &&
+                   text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
         }
 
         std::vector<Eigen::Vector3d> readTriangles(const std::string &path, const std::vector<std::string> &names)
@@ -366,7 +368,8 @@ namespace replay
                 report_.entryAngleDeg = entry;
                 report_.maxArcAngleDeg = largestTurn_ * 180.0 / M_PI;
                 report_.maxDepth = deepest_;
-                if (limits.contains("max_entry_angle_deg") && entry > limits["max_entry_angle_deg"].get<double>() + 1e-9)
+                if (limits.contains("max_entry_angle_deg") &&
+                    entry > limits["max_entry_angle_deg"].get<double>() + 1e-9)
                     fail("entry angle " + std::to_string(entry) + " deg above limits.max_entry_angle_deg");
                 if (limits.contains("max_arc_angle_deg") &&
                     largestTurn_ * 180.0 / M_PI > limits["max_arc_angle_deg"].get<double>() + 1e-9)
@@ -374,11 +377,13 @@ namespace replay
                          std::to_string(report_.maxArcAngleDeg) + " deg)");
                 if (limits.contains("max_depth") && deepest_ > limits["max_depth"].get<double>() + tol)
                     fail("the path goes deeper than limits.max_depth");
-                if (limits.contains("max_insertion_length") && damage_ > limits["max_insertion_length"].get<double>() + tol)
+                if (limits.contains("max_insertion_length") &&
+                    damage_ > limits["max_insertion_length"].get<double>() + tol)
                     fail("more inserted than limits.max_insertion_length");
                 if (limits.contains("max_spins") && turns_ > limits["max_spins"].get<int>())
                     fail("more spins than limits.max_spins");
-                if (limits.contains("min_clearance") && report_.minClearance < limits["min_clearance"].get<double>() - tol)
+                if (limits.contains("min_clearance") &&
+                    report_.minClearance < limits["min_clearance"].get<double>() - tol)
                     fail("closer to an obstacle than limits.min_clearance");
             }
 
@@ -422,7 +427,8 @@ namespace replay
                     return true;
                 const json &value = step["curvature"];
                 const double slack = 1e-12 * arcCurvature();
-                if (!value.is_number() || !(value.get<double>() >= -slack && value.get<double>() <= arcCurvature() + slack))
+                if (!value.is_number() ||
+                    !(value.get<double>() >= -slack && value.get<double>() <= arcCurvature() + slack))
                 {
                     fail(name + ".curvature: must be in [0, 1/R] (1/R = " + std::to_string(arcCurvature()) + "), not " +
                          value.dump());

@@ -55,9 +55,10 @@ TEST(FclArcValidator, SpheresAgreeWithTheExactArcDistance)
         const double r = random.uniform(0.05, 0.5);
         // Centres at a clearance within a few tolerances of zero, on either side, and a few far.
         const double offset = i % 10 == 0 ? random.uniform(-0.5, 1.0) : random.uniform(-3.0, 3.0) * tolerance;
-        const Eigen::Vector3d centre = arc.pointAt(random.uniform(0.0, arc.angle)) + (r + needle + offset) * random.unit();
-        auto environment = std::make_shared<ObstacleEnvironment>(std::vector<Sphere>{{centre, r}},
-                                                                 std::vector<AlignedBox>{}, std::vector<TriangleMesh>{});
+        const Eigen::Vector3d centre =
+            arc.pointAt(random.uniform(0.0, arc.angle)) + (r + needle + offset) * random.unit();
+        auto environment = std::make_shared<ObstacleEnvironment>(
+            std::vector<Sphere>{{centre, r}}, std::vector<AlignedBox>{}, std::vector<TriangleMesh>{});
         const FclArcValidator validator(environment, needle, tolerance);
         const double exact = arc.distanceTo(centre) - r - needle;
         const bool valid = validator.isArcValid(arc);
@@ -89,7 +90,8 @@ TEST(FclArcValidator, BoxesAgreeWithADenseSampling)
         const Arc arc = random.arc(kPi);
         const Eigen::Vector3d near = arc.pointAt(random.uniform(0.0, arc.angle));
         const Eigen::Vector3d half(random.uniform(0.02, 0.3), random.uniform(0.02, 0.3), random.uniform(0.02, 0.3));
-        const Eigen::Vector3d centre = near + random.unit().cwiseProduct(half + Eigen::Vector3d::Constant(random.uniform(-0.01, 0.01)));
+        const Eigen::Vector3d centre =
+            near + random.unit().cwiseProduct(half + Eigen::Vector3d::Constant(random.uniform(-0.01, 0.01)));
         const AlignedBox box{centre - half, centre + half};
         auto environment = std::make_shared<ObstacleEnvironment>(std::vector<Sphere>{}, std::vector<AlignedBox>{box},
                                                                  std::vector<TriangleMesh>{});
@@ -144,8 +146,8 @@ TEST(FclArcValidator, AClosedMeshIsTheSolidItBounds)
 
 TEST(FclArcValidator, ValidFractionStopsBeforeTheFirstCollision)
 {
-    auto environment = std::make_shared<ObstacleEnvironment>(
-        std::vector<Sphere>{{Eigen::Vector3d(0.0, 1.0, 0.0), 0.1}}, std::vector<AlignedBox>{}, std::vector<TriangleMesh>{});
+    auto environment = std::make_shared<ObstacleEnvironment>(std::vector<Sphere>{{Eigen::Vector3d(0.0, 1.0, 0.0), 0.1}},
+                                                             std::vector<AlignedBox>{}, std::vector<TriangleMesh>{});
     const FclArcValidator validator(environment, 0.0, 1e-3);
     Arc arc;  // unit circle from (1, 0, 0) towards (0, 1, 0), half a turn
     arc.angle = kPi;

@@ -237,14 +237,16 @@ TEST(MeshObstacle, ATargetWithinAnObstaclesClearanceIsAnError)
     // (0.5, -0.5, 0.5) is 0.5 from the cube and the ball.
     const std::string target = "[0.5, -0.5, 0.5]";
     EXPECT_EQ(message(R"({"type": "mesh", "file": "unit_cube.obj", "clearance": 0.4})", target), "no error");
-    EXPECT_EQ(message(R"({"type": "mesh", "file": "unit_cube.obj", "name": "urethra", "clearance": 0.6})", target),
-              "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[0] \"urethra\" (its clearance)");
+    EXPECT_EQ(
+        message(R"({"type": "mesh", "file": "unit_cube.obj", "name": "urethra", "clearance": 0.6})", target),
+        "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[0] \"urethra\" (its clearance)");
     EXPECT_EQ(message(R"({"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "clearance": 0.6})", target),
               "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[0] (its clearance)");
-    EXPECT_EQ(message(R"({"type": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.5},
+    EXPECT_EQ(
+        message(R"({"type": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.5},
                          {"type": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.5, "name": "vessel", "clearance": 0.6})",
-                      target),
-              "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[1] \"vessel\" (its clearance)");
+                target),
+        "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[1] \"vessel\" (its clearance)");
     EXPECT_EQ(message(R"({"type": "mesh", "file": "open_cube.obj", "surface": "shell", "clearance": 0.6})", target),
               "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[0] (its clearance)");
 }
@@ -272,10 +274,12 @@ TEST(MeshObstacle, BadInputsNameTheField)
               "p.json: field 'obstacles[0].clearance': must be >= 0, not -0.5");
     EXPECT_EQ(message(R"({"type": "box", "min": [9, 9, 9], "max": [10, 10, 10], "name": ""})"),
               "p.json: field 'obstacles[0].name': must not be empty");
-    EXPECT_EQ(message("{" + cube + R"(, "meshes": []})"), "p.json: field 'obstacles[0].meshes': must have 1 to 100000 entries, not 0");
-    EXPECT_EQ(message(R"({"type": "mesh", "file": "open_cube.obj"})"),
-              "p.json: field 'obstacles[0].file': mesh file '" + file("open_cube.obj") +
-                  "': is not a closed surface (4 edges not shared by exactly two triangles); use \"surface\": \"shell\"");
+    EXPECT_EQ(message("{" + cube + R"(, "meshes": []})"),
+              "p.json: field 'obstacles[0].meshes': must have 1 to 100000 entries, not 0");
+    EXPECT_EQ(
+        message(R"({"type": "mesh", "file": "open_cube.obj"})"),
+        "p.json: field 'obstacles[0].file': mesh file '" + file("open_cube.obj") +
+            "': is not a closed surface (4 edges not shared by exactly two triangles); use \"surface\": \"shell\"");
     EXPECT_EQ(message(R"({"type": "mesh", "file": "open_cube.obj", "surface": "solid"})"),
               message(R"({"type": "mesh", "file": "open_cube.obj"})"));
     EXPECT_EQ(message(R"({"type": "mesh", "file": "no_triangles.gltf"})"),
@@ -341,7 +345,8 @@ TEST(MeshObstacle, TheReasonNamesTheObstacle)
         {"type": "mesh", "file": "unit_cube.obj", "name": "urethra", "clearance": 0.5},
         {"type": "sphere", "center": [20, 20, 1], "radius": 1})");
     EXPECT_EQ(obstacleAt(p, Eigen::Vector3d(5, 5, -1)), "the box obstacle \"bone\"");
-    EXPECT_EQ(obstacleAt(p, Eigen::Vector3d(0.5, -0.45, 0.5)), "the mesh obstacle \"urethra\" (" + file("unit_cube.obj") + ")");
+    EXPECT_EQ(obstacleAt(p, Eigen::Vector3d(0.5, -0.45, 0.5)),
+              "the mesh obstacle \"urethra\" (" + file("unit_cube.obj") + ")");
     EXPECT_EQ(obstacleAt(p, Eigen::Vector3d(0.5, -0.55, 0.5)), "");
     EXPECT_EQ(obstacleAt(p, Eigen::Vector3d(20, 20, 1)), "a sphere obstacle");
 }

@@ -47,9 +47,10 @@ namespace
         for (int i = 0; i <= 2000; ++i)
         {
             const double s = length * i / 2000.0;
-            const Eigen::Vector3d p = kappa > 1e-12 ? Eigen::Vector3d(a.position() + std::sin(kappa * s) / kappa * a.heading() +
-                                                                      (1 - std::cos(kappa * s)) / kappa * n)
-                                                    : Eigen::Vector3d(a.position() + s * a.heading());
+            const Eigen::Vector3d p = kappa > 1e-12
+                                          ? Eigen::Vector3d(a.position() + std::sin(kappa * s) / kappa * a.heading() +
+                                                            (1 - std::cos(kappa * s)) / kappa * n)
+                                          : Eigen::Vector3d(a.position() + s * a.heading());
             least = std::min(least, (p - sphere.center).norm() - sphere.radius);
         }
         const Eigen::Vector3d tangent = kappa > 1e-12 ? Eigen::Vector3d(std::cos(kappa * length) * a.heading() +
@@ -108,7 +109,8 @@ TEST(OmplValidity, TheMotionValidatorChecksTheArcAndFindsTheLastValidState)
     auto si = std::make_shared<ob::SpaceInformation>(space);
     auto environment = sphereWorld({{Eigen::Vector3d(1.0, 0.0, 1.0), 0.1}});
     si->setStateValidityChecker(std::make_shared<EnvironmentValidityChecker>(si, environment));
-    auto validator = std::make_shared<ArcMotionValidator>(si, std::make_shared<FclArcValidator>(environment, 0.0, 1e-4));
+    auto validator =
+        std::make_shared<ArcMotionValidator>(si, std::make_shared<FclArcValidator>(environment, 0.0, 1e-4));
     si->setMotionValidator(validator);
     si->setup();
     // From the origin heading +z with the bevel +x, the unit circle passes (1, 0, 1) at a
@@ -117,8 +119,9 @@ TEST(OmplValidity, TheMotionValidatorChecksTheArcAndFindsTheLastValidState)
     ob::ScopedState<> from(space), through(space), before(space), last(space);
     NeedleStateSpace::setTipFrame(from.get(), TipFrame({0, 0, 0}, {0, 0, 1}, {1, 0, 0}));
     NeedleStateSpace::setTipFrame(through.get(), TipFrame({2, 0, 0}, {0, 0, -1}, {-1, 0, 0}));
-    NeedleStateSpace::setTipFrame(before.get(), TipFrame({1 - std::cos(0.5), 0, std::sin(0.5)},
-                                                         {std::sin(0.5), 0, std::cos(0.5)}, {std::cos(0.5), 0, -std::sin(0.5)}));
+    NeedleStateSpace::setTipFrame(before.get(),
+                                  TipFrame({1 - std::cos(0.5), 0, std::sin(0.5)}, {std::sin(0.5), 0, std::cos(0.5)},
+                                           {std::cos(0.5), 0, -std::sin(0.5)}));
     EXPECT_TRUE(validator->checkMotion(from.get(), before.get()));
     std::pair<ob::State *, double> lastValid{last.get(), 0.0};
     EXPECT_FALSE(validator->checkMotion(from.get(), through.get(), lastValid));
@@ -132,7 +135,8 @@ TEST(OmplValidity, AStockGeometricRrtSteersAroundASphereAlongExecutableArcs)
 {
     testing_support::quietOmpl();
     ompl::RNG::setSeed(3);
-    auto space = testing_support::needleSpace(0.8, true, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
+    auto space =
+        testing_support::needleSpace(0.8, true, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
     auto si = std::make_shared<ob::SpaceInformation>(space);
     const Sphere sphere{Eigen::Vector3d(0.0, 0.0, 0.6), 0.15};  // right on the straight line
     auto environment = sphereWorld({sphere});

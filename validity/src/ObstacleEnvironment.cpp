@@ -45,7 +45,8 @@ namespace needleplan
             if (length == 0.0)
                 return fcl::CollisionObjectd(std::make_shared<fcl::Sphered>(radius), translation(a));
             fcl::Transform3d pose = translation(0.5 * (a + b));
-            pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length).toRotationMatrix();
+            pose.linear() =
+                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length).toRotationMatrix();
             return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(radius, length), pose);
         }
 
@@ -115,7 +116,8 @@ namespace needleplan
         return false;
     }
 
-    bool ObstacleEnvironment::collidesWithCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius) const
+    bool ObstacleEnvironment::collidesWithCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                                  double radius) const
     {
         fcl::CollisionObjectd capsule = capsuleObject(a, b, radius);
         fcl::DefaultCollisionData<double> data;
@@ -123,7 +125,8 @@ namespace needleplan
         return data.result.isCollision();
     }
 
-    double ObstacleEnvironment::distanceToCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius) const
+    double ObstacleEnvironment::distanceToCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                                  double radius) const
     {
         if (impl_->objects.empty())
             return std::numeric_limits<double>::infinity();

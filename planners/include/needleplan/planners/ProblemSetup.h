@@ -11,9 +11,10 @@
 
 namespace needleplan
 {
-    /** \brief A NeedleStateSpace for \e problem: its radius, duty-cycled steering for bounded curvature (needle.steering), and as bounds its tissue box, or,
-        without one, the box of its ports and targets grown by 2R (every arc of the search stays
-        within 2R of a port or a turning point). */
+    /** \brief A NeedleStateSpace for \e problem: its radius, duty-cycled steering for bounded
+        curvature (needle.steering), and as bounds its tissue box, or, without one, the box of its
+        ports and targets grown by 2R (every arc of the search stays within 2R of a port or a
+        turning point). */
     std::shared_ptr<NeedleStateSpace> makeNeedleStateSpace(const Problem &problem);
 
     /** \brief Validates \e problem (validateProblem(): ProblemError naming the field, as the
@@ -34,7 +35,8 @@ namespace needleplan
 
         An OMPL path is one motion from one port, so the planner plans one puncture:
         search.max_punctures is not used (solveProblem() plans several). */
-    void applyProblem(const Problem &problem, ompl::base::ProblemDefinition &pdef, MultiTargetInsertionPlanner &planner);
+    void applyProblem(const Problem &problem, ompl::base::ProblemDefinition &pdef,
+                      MultiTargetInsertionPlanner &planner);
 }  // namespace needleplan
 
 #endif

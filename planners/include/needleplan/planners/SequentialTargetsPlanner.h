@@ -36,7 +36,8 @@ namespace needleplan
         using InnerAllocator = std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr &)>;
 
         /** \brief A baseline named \e name that runs planners made by \e inner. */
-        SequentialTargetsPlanner(const ompl::base::SpaceInformationPtr &si, InnerAllocator inner, const std::string &name);
+        SequentialTargetsPlanner(const ompl::base::SpaceInformationPtr &si, InnerAllocator inner,
+                                 const std::string &name);
 
         /** \brief Reaches the targets one by one until all are or \e ptc fires. */
         ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;

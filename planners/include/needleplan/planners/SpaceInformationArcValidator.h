@@ -18,8 +18,8 @@ namespace needleplan
         states along the arc no farther apart than the space's longest valid segment length,
         ends included (as OMPL's DiscreteMotionValidator does along straight motions). When the
         SpaceInformation's motion validator is an ArcMotionValidator, its arc check is used
-        instead of that sampling. The checker is called from the search's worker threads, so it must be thread-safe when the
-        planner runs with more than one thread. */
+        instead of that sampling. The checker is called from the search's worker threads, so it
+        must be thread-safe when the planner runs with more than one thread. */
     class SpaceInformationArcValidator : public ArcValidator
     {
     public:
