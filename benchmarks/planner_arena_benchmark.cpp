@@ -25,6 +25,7 @@
 //
 // Usage: planner_arena_benchmark CONFIG.json OUT_DIR
 #include "needleplan/Limits.h"
+#include "needleplan/geometry/Angles.h"
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/planners/MultiTargetGoal.h"
@@ -60,6 +61,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 using namespace needleplan;
@@ -80,6 +82,7 @@ namespace
         std::uint32_t seed{1};
         double targetTolerance{0.05};  // how near a baseline's tip must come to a target
         unsigned startPorts{5};        // baselines start from startPorts x startPorts ports of the region
+        bool aimedStarts{false};       // and, with a free first heading, also aimed at each target
     };
 
     Config readConfig(const fs::path &file)
@@ -90,7 +93,7 @@ namespace
         const json doc = json::parse(in);
         for (const auto &[key, value] : doc.items())
             if (key != "problems" && key != "planners" && key != "time_limit" && key != "runs" && key != "seed" &&
-                key != "target_tolerance" && key != "start_ports")
+                key != "target_tolerance" && key != "start_ports" && key != "start_headings")
                 throw std::runtime_error(file.string() + ": unknown field '" + key + "'");
         Config c;
         for (const std::string p : doc.at("problems"))
@@ -101,6 +104,11 @@ namespace
         c.seed = doc.value("seed", c.seed);
         c.targetTolerance = doc.value("target_tolerance", c.targetTolerance);
         c.startPorts = doc.value("start_ports", c.startPorts);
+        const std::string headings = doc.value("start_headings", std::string("normal"));
+        if (headings != "normal" && headings != "aimed")
+            throw std::runtime_error(file.string() + ": start_headings must be \"normal\" or \"aimed\", not \"" +
+                                     headings + "\"");
+        c.aimedStarts = headings == "aimed";
         if (c.problems.empty() || c.planners.empty() || !(c.timeLimit > 0.0) || c.runs < 1 || c.startPorts < 1 ||
             !(c.targetTolerance > 0.0))
             throw std::runtime_error(file.string() + ": needs problems, planners, time_limit > 0, runs >= 1, "
@@ -158,19 +166,49 @@ namespace
         return si;
     }
 
-    /** Baselines start from a coarse grid of the port region, heading along the skin normal. */
-    void addStartPorts(const Problem &problem, og::SimpleSetup &setup, unsigned perSide)
+    /** The heading nearest to the unit \e direction within \e maxAngleDeg (if set) of the unit
+        skin \e normal: the direction itself, or the cone's heading in their plane; nothing for
+        a direction out of the tissue or along the normal's opposite, which no port aims at. */
+    std::optional<Eigen::Vector3d> entryConeHeading(const Eigen::Vector3d &direction, const Eigen::Vector3d &normal,
+                                                    const std::optional<double> &maxAngleDeg)
+    {
+        const double along = direction.dot(normal);
+        if (!(along > 0.0))
+            return std::nullopt;
+        const double cosLimit = maxAngleDeg ? std::cos(*maxAngleDeg * kPi / 180.0) : -1.0;
+        if (along >= cosLimit)
+            return direction;
+        const Eigen::Vector3d side = (direction - along * normal).normalized();  // not 0: along < 1
+        return Eigen::Vector3d(cosLimit * normal + std::sqrt(std::max(0.0, 1.0 - cosLimit * cosLimit)) * side);
+    }
+
+    /** Baselines start from a coarse grid of the port region (a template's holes with one),
+        heading along the skin normal; with \e aimed, where the first heading is free, as
+        needleplan's is, also aimed at each target (the nearest heading the entry-angle limit
+        allows). */
+    void addStartPorts(const Problem &problem, og::SimpleSetup &setup, unsigned perSide, bool aimed)
     {
         PortGrid grid = problem.ports;
         grid.nx = std::min<std::size_t>(grid.nx, perSide);
         grid.ny = std::min<std::size_t>(grid.ny, perSide);
+        const Eigen::Vector3d normal = problem.portFrame.linear() * Eigen::Vector3d::UnitZ();
+        const Eigen::Vector3d normalBevel = problem.portFrame.linear() * Eigen::Vector3d::UnitX();
         for (std::size_t i = 0; i < grid.size(); ++i)
         {
-            ob::ScopedState<> start(setup.getStateSpace());
-            NeedleStateSpace::setTipFrame(start.get(), TipFrame(grid.port(i), Eigen::Vector3d::UnitZ(),
-                                                                Eigen::Vector3d::UnitX()));
-            if (setup.getSpaceInformation()->isValid(start.get()))
-                setup.addStartState(start);
+            const Eigen::Vector3d port = problem.portFrame * grid.port(i);
+            std::vector<TipFrame> frames{TipFrame(port, normal, normalBevel)};
+            if (aimed && problem.entryDirection == EntryDirection::Free)
+                for (const Eigen::Vector3d &target : problem.targets)
+                    if (const auto heading =
+                            entryConeHeading((target - port).normalized(), normal, problem.limits.maxEntryAngleDeg))
+                        frames.emplace_back(port, *heading, heading->unitOrthogonal());
+            for (const TipFrame &frame : frames)
+            {
+                ob::ScopedState<> start(setup.getStateSpace());
+                NeedleStateSpace::setTipFrame(start.get(), frame);
+                if (setup.getSpaceInformation()->isValid(start.get()))
+                    setup.addStartState(start);
+            }
         }
     }
 
@@ -404,7 +442,7 @@ static int run(int argc, char **argv)
             const std::shared_ptr<NeedleStateSpace> space = makeNeedleStateSpace(problem);
             const std::unique_ptr<og::SimpleSetup> setup = makeSetup(space, problem);
             const oc::SpaceInformationPtr controlSi = makeControlSi(space, problem);
-            addStartPorts(problem, *setup, config.startPorts);
+            addStartPorts(problem, *setup, config.startPorts, config.aimedStarts);
             setup->setGoal(std::make_shared<MultiTargetGoal>(setup->getSpaceInformation(), problem.targets,
                                                              config.targetTolerance));
             ompl::tools::Benchmark benchmark(*setup, name);

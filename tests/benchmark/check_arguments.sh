@@ -55,6 +55,11 @@ expect convergence_study 1 "'pattern' or 'tree'" out.csv trees
 expect make_problem_suite 1 "missing OUT_DIR"
 expect planner_arena_benchmark 1 "missing OUT_DIR" "$src/tests/benchmark/smoke.json"
 expect planner_arena_benchmark 1 "/nonexistent/config.json" /nonexistent/config.json out
+config=$(mktemp)  # outside the empty directory the programs run in
+printf '{"problems": ["%s"], "planners": ["RRT"], "time_limit": 1, "runs": 1, "start_headings": "up"}\n' \
+  "$example" > "$config"
+expect planner_arena_benchmark 1 "start_headings must be" "$config" out
+rm -f "$config"
 expect order_search_benchmark 1 "--grid" --grid 0
 expect order_search_benchmark 1 "--grid" --grid five
 expect intermediate_turns_benchmark 1 "ports.grid" --grid 0
