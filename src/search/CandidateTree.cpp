@@ -412,23 +412,18 @@ namespace needleplan::detail
         return !limits.maxZ || endZ <= *limits.maxZ;
     }
 
-    void ChainGrowth::addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const
+    void ChainGrowth::addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                                         TurnCache *cache) const
     {
-        const Eigen::Vector3d &point = targets_[std::size_t(target)];
         int on = node;
         unsigned spinsBack = 0;
         double upTo = tree.insertionOf(node).endParam();
         while (on >= 0)
         {
-            const CsPath channel = tree.insertionOf(on);
-            for (double u : boundedTurningPoints(channel, upTo, point))
+            for (const auto &[u, path] : boundedPathsFrom(tree, on, upTo, target, cache))
             {
-                const CsPath path = shortestCsPath(channel.frameAt(u), point, radius_);
                 const double cost = tree[node].cost + path.length();
-                // A zero-length insertion would be a target on the channel itself.
-                if (!path.reachable || !(path.arc.angle < kPi) ||
-                    !(path.length() > limit::kCoincidenceTolerance * radius_) ||
-                    !withinInsertionLimits(path.arc, path.straight) || !withinLength(cost, settings_.limits))
+                if (!withinLength(cost, settings_.limits))
                     continue;
                 CandidateTree::Node child;
                 child.arc = path.arc;
@@ -450,6 +445,33 @@ namespace needleplan::detail
             on = tree[on].branchFrom;
             ++spinsBack;
         }
+    }
+
+    const std::vector<std::pair<double, CsPath>> &ChainGrowth::boundedPathsFrom(const CandidateTree &tree, int on,
+                                                                               double upTo, int target,
+                                                                               TurnCache *cache) const
+    {
+        // The paths depend on the insertion, the cut and the target alone: a depth-first search
+        // keeps them for the chains below that retract to the same cut.
+        ArcTurns *kept = cache != nullptr ? cache->find(on, target) : nullptr;
+        if (kept != nullptr)
+            if (const ArcTurns::BoundedCut *cut = kept->cutAt(upTo))
+                return cut->paths;
+        if (cache != nullptr && kept == nullptr)
+            kept = &cache->addBounded(on, target);
+        std::vector<std::pair<double, CsPath>> &paths = kept != nullptr ? kept->newCut(upTo).paths : boundedPaths_;
+        paths.clear();
+        const Eigen::Vector3d &point = targets_[std::size_t(target)];
+        const CsPath channel = tree.insertionOf(on);
+        for (double u : boundedTurningPoints(channel, upTo, point))
+        {
+            const CsPath path = shortestCsPath(channel.frameAt(u), point, radius_);
+            // A zero-length insertion would be a target on the channel itself.
+            if (path.reachable && path.arc.angle < kPi && path.length() > limit::kCoincidenceTolerance * radius_ &&
+                withinInsertionLimits(path.arc, path.straight))
+                paths.emplace_back(u, path);
+        }
+        return paths;
     }
 
     Arc ChainGrowth::extendedLeg(Arc arc)
@@ -553,10 +575,10 @@ namespace needleplan::detail
     }
 
     void ChainGrowth::addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
-                                  double ceiling) const
+                                  double ceiling, TurnCache *cache) const
     {
         if (bounded())
-            return addBoundedChildren(tree, node, target, added);
+            return addBoundedChildren(tree, node, target, added, cache);
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
         const std::optional<NextTargetBound> rest = restBound(tree, node, target, ceiling);
         forEachStartArc(tree, node, [&](int on, const Arc &reachable, double, double, unsigned spinsBack) {

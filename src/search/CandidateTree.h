@@ -145,9 +145,11 @@ namespace needleplan::detail
                            std::vector<int> &added) const;
         /** Adds to \e tree every arc from the chain ending at \e node to \e target and appends
             their nodes to \e added, in the order of the arcs retracted to, then increasing s.
-            Paths through waypoints that provably cost more than \e ceiling are left out. */
+            Paths through waypoints that provably cost more than \e ceiling are left out. With
+            bounded curvature, \e cache (a depth-first search's, or null) keeps the paths found
+            from each cut of an insertion for the chains below that retract to it. */
         void addChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
-                         double ceiling = std::numeric_limits<double>::infinity()) const;
+                         double ceiling = std::numeric_limits<double>::infinity(), TurnCache *cache = nullptr) const;
         /** True if every chain through \e node provably costs more than \e ceiling (its damage
             plus curvatureAwareBound, shaved by the round-off slack). */
         bool provablyAbove(const CandidateTree &tree, int node, double ceiling) const;
@@ -294,7 +296,13 @@ namespace needleplan::detail
         Eigen::Vector3d coneHeading(const Eigen::Vector3d &direction) const;
         /** Bounded curvature: the CS paths to \e target from every local minimum of their
             length, and every torus-boundary point, on the channel the needle can retract to. */
-        void addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added) const;
+        void addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
+                                TurnCache *cache) const;
+        /** addBoundedChildren()'s paths from node \e on's insertion cut at \e upTo: (u, the CS
+            path from there) in increasing u, for those within the limits on any one insertion;
+            from \e cache if it holds them, else found (and kept there, if given). */
+        const std::vector<std::pair<double, CsPath>> &boundedPathsFrom(const CandidateTree &tree, int on, double upTo,
+                                                                      int target, TurnCache *cache) const;
         /** True if an insertion (arc, then \e straight) keeps to the limits on any one insertion. */
         bool withinInsertionLimits(const Arc &arc, double straight) const;
         /** The validator's answer on a node's arc and straight piece. */
@@ -361,6 +369,7 @@ namespace needleplan::detail
         std::vector<double> targetDistances_;  // |t_i - t_j|, row-major: the bounds' spanning trees
         mutable std::vector<Arc> channelArcs_;
         mutable std::vector<Segment> channelSegments_;
+        mutable std::vector<std::pair<double, CsPath>> boundedPaths_;  // boundedPathsFrom()'s, without a cache
         /** The waypoints an arc may turn towards, in turn, as the paths through waypoints try
             them, with the cosine and sine of its angle: a path is cut by where it would start
             before its turn is found. */

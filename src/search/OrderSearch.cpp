@@ -121,7 +121,7 @@ namespace needleplan::detail
             if (growth.settings().fastEnumeration && growth.hasFastEnumeration())
                 growth.addChildrenFast(tree, node, target, added, nullptr, 0, cache, turnsAdded);
             else
-                growth.addChildren(tree, node, target, added, ceiling);
+                growth.addChildren(tree, node, target, added, ceiling, cache);
         }
 
         /** A chain's key: its damage plus the bound on the damage still to come, shaved. */

@@ -1,5 +1,6 @@
 #include "TurnCache.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -35,6 +36,25 @@ namespace needleplan::detail
         return &turn;
     }
 
+    const ArcTurns::BoundedCut *ArcTurns::cutAt(double upTo) const
+    {
+        for (std::size_t k = 0; k < cutsKept; ++k)
+            if (sameBits(cuts[k].upTo, upTo))
+                return &cuts[k];
+        return nullptr;
+    }
+
+    ArcTurns::BoundedCut &ArcTurns::newCut(double upTo)
+    {
+        const std::size_t k = cutsNext;
+        cutsNext = (k + 1) % cuts.size();
+        cutsKept = std::max(cutsKept, k + 1);
+        BoundedCut &cut = cuts[k];
+        cut.upTo = upTo;
+        cut.paths.clear();  // keeps its room: the search does not allocate once warm
+        return cut;
+    }
+
     TurnCache::TurnCache(std::size_t targets)
     {
         reset(targets);
@@ -60,7 +80,7 @@ namespace needleplan::detail
         return &entries_[slot][std::size_t(target)];
     }
 
-    ArcTurns &TurnCache::add(int node, int target, const CircleRoots &roots)
+    ArcTurns &TurnCache::entry(int node, int target)
     {
         if (std::size_t(node) >= slotOf_.size())
             slotOf_.resize(std::size_t(node) + 1, -1);
@@ -78,11 +98,23 @@ namespace needleplan::detail
             known_[std::size_t(slot)] = 0;
         }
         known_[std::size_t(slot)] |= 1u << unsigned(target);
+        return entries_[std::size_t(slot)][std::size_t(target)];
+    }
+
+    ArcTurns &TurnCache::add(int node, int target, const CircleRoots &roots)
+    {
         // Only what a new entry is read by is set: a whole new ArcTurns is ten times as much to write.
-        ArcTurns &entry = entries_[std::size_t(slot)][std::size_t(target)];
-        entry.roots = roots;
-        entry.known = 0;
-        return entry;
+        ArcTurns &added = entry(node, target);
+        added.roots = roots;
+        added.known = 0;
+        return added;
+    }
+
+    ArcTurns &TurnCache::addBounded(int node, int target)
+    {
+        ArcTurns &added = entry(node, target);
+        added.cutsKept = added.cutsNext = 0;
+        return added;
     }
 
     void TurnCache::release(std::size_t mark)

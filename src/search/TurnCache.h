@@ -5,6 +5,7 @@
 // chains retract along. Not installed.
 
 #include "needleplan/Limits.h"
+#include "needleplan/geometry/CsPath.h"
 #include "needleplan/geometry/TurningPoint.h"
 
 #include "../geometry/TurningPointCandidates.h"
@@ -12,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace needleplan::detail
@@ -34,14 +36,30 @@ namespace needleplan::detail
             std::array<double, limit::kMaxTargets> toChannel;
             unsigned distancesKnown{0};  // the targets whose toChannel is set
         };
+        /** Bounded curvature: the CS paths from this arc (and its straight piece) cut at \e upTo
+            to the target, at boundedTurningPoints()' parameters, that pass every test no chain
+            changes (in the order found); the chains retracting to the same cut take them again. */
+        struct BoundedCut
+        {
+            double upTo{0.0};
+            std::vector<std::pair<double, CsPath>> paths;  // (u, the path from there)
+        };
         CircleRoots roots;
         std::array<Turn, 2> turns;
         std::size_t known{0};
+        /** The cuts kept, the latest at cutsNext - 1 (a ring: a depth-first search meets its
+            chains' cuts of one arc a few at a time). */
+        std::array<BoundedCut, 4> cuts;
+        std::size_t cutsKept{0}, cutsNext{0};
 
         /** The turn kept at \e s (the same bits), or null. */
         Turn *at(double s);
         /** Room for the turn at \e s, or null if two others are kept. */
         Turn *room(double s);
+        /** The paths kept for the cut at \e upTo (the same bits), or null. */
+        const BoundedCut *cutAt(double upTo) const;
+        /** Room for the paths of the cut at \e upTo (emptied), in place of the oldest if four are kept. */
+        BoundedCut &newCut(double upTo);
     };
 
     /** ArcTurns by arc (a node of a search's tree) and target, for a depth-first search: what
@@ -61,6 +79,9 @@ namespace needleplan::detail
         /** A new entry of \e node's arc towards \e target with \e roots and no turns yet. An
             entry stays where it is until its node's branch is released. */
         ArcTurns &add(int node, int target, const CircleRoots &roots);
+        /** A new entry of \e node's insertion towards \e target with no bounded cuts yet (its
+            roots and turns are not used). */
+        ArcTurns &addBounded(int node, int target);
         /** How much the cache holds: release() drops what was added after. */
         std::size_t mark() const
         {
@@ -70,6 +91,9 @@ namespace needleplan::detail
         void release(std::size_t mark);
 
     private:
+        /** The entry of \e node towards \e target, in a slot of its node's (taken if needed). */
+        ArcTurns &entry(int node, int target);
+
         std::size_t targets_{0};
         std::size_t used_{0};               // slots in use, one per node, in the order taken
         std::vector<int> slotOf_;      // by node: its slot, or -1

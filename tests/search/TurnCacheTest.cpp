@@ -2,7 +2,8 @@
 // branch: an entry is found only for the node and target it was added for, only until the
 // branch that added it is released, and a node at the same index afterwards starts empty; the
 // children grown through it, and their bounds from the distances it keeps, are those grown
-// without it, bit for bit.
+// without it, bit for bit; so are the children grown from the CS paths it keeps for each cut of
+// an insertion with bounded curvature.
 #include "CandidateTree.h"
 #include "TurnCache.h"
 
@@ -40,10 +41,10 @@ namespace
     {
         const double fieldsA[] = {a.arc.center.x(), a.arc.center.y(), a.arc.center.z(), a.arc.e1.x(), a.arc.e1.y(),
                                   a.arc.e1.z(), a.arc.e2.x(), a.arc.e2.y(), a.arc.e2.z(), a.arc.radius, a.arc.angle,
-                                  a.turnParam, a.cost};
+                                  a.turnParam, a.cost, a.straight, a.spin};
         const double fieldsB[] = {b.arc.center.x(), b.arc.center.y(), b.arc.center.z(), b.arc.e1.x(), b.arc.e1.y(),
                                   b.arc.e1.z(), b.arc.e2.x(), b.arc.e2.y(), b.arc.e2.z(), b.arc.radius, b.arc.angle,
-                                  b.turnParam, b.cost};
+                                  b.turnParam, b.cost, b.straight, b.spin};
         for (std::size_t i = 0; i < std::size(fieldsA); ++i)
             if (!sameDouble(fieldsA[i], fieldsB[i]))
                 return "field " + std::to_string(i);
@@ -62,6 +63,33 @@ namespace
         TurnCache cache;
         std::size_t children{0}, keptTurns{0}, metAgain{0};
 
+        /** Bounded curvature: the cuts of the channel of \e node the cache holds paths to \e
+            target for, before its children are grown. */
+        std::size_t cutsKept(int node, int target)
+        {
+            std::size_t kept = 0;
+            double upTo = cached.insertionOf(node).endParam();
+            for (int on = node; on >= 0; upTo = cached[on].turnParam, on = cached[on].branchFrom)
+                if (const ArcTurns *entry = cache.find(on, target))
+                    kept += entry->cutAt(upTo) != nullptr ? 1 : 0;
+            return kept;
+        }
+
+        void addChildren(int node, int target, std::vector<int> &addedCached, std::vector<int> &addedPlain,
+                         std::vector<ArcTurns::Turn *> &turns)
+        {
+            if (!growth.bounded())
+            {
+                growth.addChildrenFast(cached, node, target, addedCached, nullptr, 0, &cache, &turns);
+                growth.addChildrenFast(plain, node, target, addedPlain);
+                return;
+            }
+            metAgain += cutsKept(node, target);
+            growth.addChildren(cached, node, target, addedCached, std::numeric_limits<double>::infinity(), &cache);
+            growth.addChildren(plain, node, target, addedPlain);
+            turns.resize(addedCached.size(), nullptr);
+        }
+
         void grow(int node, std::size_t depth)
         {
             const std::size_t n = growth.targets().size();
@@ -72,11 +100,8 @@ namespace
             std::vector<int> addedCached, addedPlain;
             std::vector<ArcTurns::Turn *> turns;
             for (int target = 0; target < int(n); ++target)
-                if ((cached.reachedMask(node) & (1u << unsigned(target))) == 0)
-                {
-                    growth.addChildrenFast(cached, node, target, addedCached, nullptr, 0, &cache, &turns);
-                    growth.addChildrenFast(plain, node, target, addedPlain);
-                }
+                    if ((cached.reachedMask(node) & (1u << unsigned(target))) == 0)
+                    addChildren(node, target, addedCached, addedPlain, turns);
             ASSERT_EQ(addedCached, addedPlain);
             ASSERT_EQ(turns.size(), addedCached.size());
             for (std::size_t i = 0; i < addedCached.size(); ++i)
@@ -146,6 +171,29 @@ TEST(TurnCache, TurnsAreKeptByTheBitsOfTheirParameter)
     EXPECT_EQ(turns.room(1.0), nullptr);  // two at most
 }
 
+TEST(TurnCache, BoundedCutsAreKeptByTheBitsOfTheirCutTheLatestFourOnlyAndNoneInANewEntry)
+{
+    TurnCache cache(3);
+    const std::size_t before = cache.mark();
+    ArcTurns &entry = cache.addBounded(4, 1);
+    EXPECT_EQ(entry.cutAt(0.5), nullptr);
+    entry.newCut(0.5).paths.emplace_back(0.25, CsPath{});
+    ASSERT_NE(entry.cutAt(0.5), nullptr);
+    EXPECT_EQ(entry.cutAt(0.5)->paths.size(), 1u);
+    EXPECT_EQ(entry.cutAt(std::nextafter(0.5, 1.0)), nullptr);
+    for (double upTo : {1.0, 1.5, 2.0, 2.5})
+        entry.newCut(upTo);
+    EXPECT_EQ(entry.cutAt(0.5), nullptr);  // the oldest gave way
+    ASSERT_NE(entry.cutAt(1.0), nullptr);
+    EXPECT_TRUE(entry.cutAt(1.0)->paths.empty());
+    ASSERT_NE(entry.cutAt(2.5), nullptr);
+    cache.release(before);
+    EXPECT_EQ(cache.find(4, 1), nullptr);
+    const ArcTurns &again = cache.addBounded(4, 1);  // the same slot, for a new node 4
+    EXPECT_EQ(again.cutAt(1.0), nullptr);
+    EXPECT_EQ(again.cutAt(2.5), nullptr);
+}
+
 TEST(TurnCache, ChildrenAndBoundsGrownThroughItAreThePlainOnesBitForBit)
 {
     // Seeded random problems of six targets, as a tree of arcs and in the paper's pattern: every
@@ -180,4 +228,36 @@ TEST(TurnCache, ChildrenAndBoundsGrownThroughItAreThePlainOnesBitForBit)
     EXPECT_GT(children, 2000u);
     EXPECT_GT(metAgain[1], 500u);  // the tree's chains take turns their cousins took
     EXPECT_EQ(metAgain[0], 0u);    // the pattern's never retract past their last arc
+}
+
+TEST(TurnCache, BoundedPathsKeptForACutAreTheOnesFoundAgainBitForBit)
+{
+    // With bounded curvature the cache keeps each cut's CS paths: every child grown through it,
+    // as a tree of arcs, is the one grown without it, and the chains below take cuts kept.
+    std::size_t children = 0, metAgain = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    {
+        SCOPED_TRACE("seed " + std::to_string(seed));
+        Problem problem = randomProblem(testing_support::seededSpec(seed, 6, 0, 3, 16));
+        problem.steering = Steering::BoundedCurvature;
+        const SearchSettings settings = searchSettingsFor(problem, 1);
+        ASSERT_TRUE(settings.treeOfArcs);
+        const ChainGrowth growth(problem.radius, problem.targets, nullptr, settings);
+        ASSERT_TRUE(growth.bounded());
+        SideBySide grown{growth, {}, {}, TurnCache(problem.targets.size())};
+        for (const Eigen::Vector3d &port : {Eigen::Vector3d(0.5, 0.5, 0.0), Eigen::Vector3d(0.2, 0.7, 0.0)})
+            for (int first = 0; first < 3; ++first)
+            {
+                std::vector<int> roots, plainRoots;
+                growth.addRoots(grown.cached, port, first, first + 1, {0.0}, roots);
+                growth.addRoots(grown.plain, port, first, first + 1, {0.0}, plainRoots);
+                ASSERT_EQ(roots, plainRoots);
+                for (int root : roots)
+                    grown.grow(root, 0);
+            }
+        children += grown.children;
+        metAgain += grown.metAgain;
+    }
+    EXPECT_GT(children, 5000u);
+    EXPECT_GT(metAgain, 3000u);  // cuts taken again by the chains below
 }
