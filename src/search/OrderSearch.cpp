@@ -13,6 +13,14 @@ namespace needleplan::detail
             completion ties the incumbent in exact arithmetic is never cut by a rounding error. */
         constexpr double kBoundSlack = limit::kBoundSlack;
 
+        /** Branch and bound checks this many first insertions of a chain before it grows them:
+            theirs are the largest branches, which an arc through an obstacle would have it grow
+            in vain (the rest are checked as leaves, where few are offered). Measured on one
+            thread: 5 x 5 ports, 8 targets, the vessel mesh 5.1 s against 3.2 s, four spheres
+            3.9 s against 3.2 s; checking 1 or 3 insertions first took as long or longer, every
+            one 13 s with the mesh (docs/benchmarks.md). */
+        constexpr std::size_t kInsertionsCheckedFirst = 2;
+
         /** The (first, second) target pairs a search starts from; second is -1 for one target. */
         std::vector<std::pair<int, int>> firstPairs(std::size_t n, const std::vector<int> *order)
         {
@@ -309,6 +317,9 @@ namespace needleplan::detail
             return;
         }
         if (++expanded_ > nodeBudget_ || stop_())
+            return;
+        // Under a node budget what is grown decides the answer: the check would change it there.
+        if (depth < kInsertionsCheckedFirst && nodeBudget_ == kNoBudget && !growth_.isChainValid(tree_, node))
             return;
         // Children live above this mark and are dropped when the branch is done; the lists of
         // each depth are kept between calls, so that the search does not allocate.

@@ -100,7 +100,8 @@ namespace needleplan::detail
         bool tiedBest_{false};
         bool tiedPattern_{false};
         BestChains found_;
-        std::size_t nodeBudget_{std::numeric_limits<std::size_t>::max()};
+        static constexpr std::size_t kNoBudget = std::numeric_limits<std::size_t>::max();
+        std::size_t nodeBudget_{kNoBudget};
         std::size_t expanded_{0};
     };
 
