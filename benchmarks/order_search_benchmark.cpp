@@ -4,7 +4,7 @@
 // improvement (heuristic), and the beam's gap to the exact optimum where both run. All figures
 // of one n come from the same run, so their ratios are comparable on a noisy machine.
 //
-// Usage: order_search_benchmark [--min-targets 3] [--max-targets 12] [--seeds 3] [--grid 5]
+// Usage: order_search_benchmark [--min-targets 3] [--max-targets 12] [--seeds 3] [--first-seed 1] [--grid 5]
 //        [--rotations 61] [--spheres 0] [--exhaustive-up-to 5] [--exact-up-to 8] [--beam-width 1024] [--threads 2]
 #include "needleplan/plan/RandomProblem.h"
 #include "needleplan/search/MultiTargetSearch.h"
@@ -31,7 +31,7 @@ namespace
     struct Options
     {
         std::size_t minTargets{3}, maxTargets{12};
-        unsigned seeds{3}, grid{5}, rotations{61}, beamWidth{1024}, threads{2};
+        unsigned firstSeed{1}, seeds{3}, grid{5}, rotations{61}, beamWidth{1024}, threads{2};
         std::size_t spheres{0}, exhaustiveUpTo{5}, exactUpTo{8};
     };
 
@@ -85,6 +85,7 @@ namespace
         add("min-targets", po::value(&o.minTargets)->default_value(3));
         add("max-targets", po::value(&o.maxTargets)->default_value(12));
         add("seeds", po::value(&o.seeds)->default_value(3));
+        add("first-seed", po::value(&o.firstSeed)->default_value(1), "seeds first-seed ... first-seed + seeds - 1");
         add("grid", po::value(&o.grid)->default_value(5), "ports per side");
         add("rotations", po::value(&o.rotations)->default_value(61));
         add("spheres", po::value(&o.spheres)->default_value(0));
@@ -100,8 +101,8 @@ namespace
             std::cout << description;
             std::exit(0);
         }
-        if (o.grid < 1 || o.seeds < 1)
-            throw po::error("--grid and --seeds must be at least 1");
+        if (o.grid < 1 || o.seeds < 1 || o.firstSeed < 1)
+            throw po::error("--grid, --seeds and --first-seed must be at least 1");
         return o;
     }
 }  // namespace
@@ -109,10 +110,11 @@ namespace
 static int run(int argc, char **argv)
 {
     const Options options = parse(argc, argv);
-    std::printf("order search scaling: %u seeds per n, %ux%u ports, %u rotations, %zu spheres, beam width %u, "
-                "%u threads\n(times are medians in seconds; damage is the median best; gap = beam / exact - 1)\n\n",
-                options.seeds, options.grid, options.grid, options.rotations, options.spheres, options.beamWidth,
-                options.threads);
+    std::printf(
+        "order search scaling: %u seeds per n from seed %u, %ux%u ports, %u rotations, %zu spheres, beam width %u, "
+        "%u threads\n(times are medians in seconds; damage is the median best; gap = beam / exact - 1)\n\n",
+        options.seeds, options.firstSeed, options.grid, options.grid, options.rotations, options.spheres,
+        options.beamWidth, options.threads);
     std::printf("| n | exhaustive s | branch & bound s | beam s | B&B / exhaustive | beam / B&B | damage (exact) | "
                 "damage (beam) | gap median | gap max | beam optimal |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -121,7 +123,7 @@ static int run(int argc, char **argv)
         std::vector<double> exhaustiveTimes, exactTimes, beamTimes, exactDamages, beamDamages, gaps;
         std::vector<double> exactOverExhaustive, beamOverExact;
         unsigned optimal = 0, compared = 0;
-        for (unsigned s = 1; s <= options.seeds; ++s)
+        for (unsigned s = options.firstSeed; s < options.firstSeed + options.seeds; ++s)
         {
             RandomProblemSpec spec;
             spec.targets = n;
