@@ -7,7 +7,7 @@
 #                                workers and between solve() and a thread reading the planner's
 #                                progress properties (OMPL's Benchmark does that). It builds and
 #                                runs the suites whose code runs threads (search, property,
-#                                planners, state spaces, the library API), less the slowest tests
+#                                planners, state spaces, validity, the library API), less the slowest tests
 #                                that only compare results (the examples through two entry points,
 #                                the obstacle and random-problem batteries): under TSan those take
 #                                over ten minutes and add no interleaving the others lack; the
@@ -31,7 +31,7 @@ case "$mode" in
     # suppressions file names (tests/tsan.supp, with the reason for each entry).
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/tsan.supp"
     exclude='ExamplePlans|^Obstacles\.|^RandomProblems\.'
-    targets=(test_search test_property test_planners test_statespaces test_reliability)
+    targets=(test_search test_property test_planners test_statespaces test_validity test_reliability)
     ;;
   *)
     echo "usage: scripts/sanitize.sh [address|thread]" >&2

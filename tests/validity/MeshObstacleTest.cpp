@@ -11,11 +11,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -201,6 +204,36 @@ TEST(MeshObstacle, TheEnvironmentSkipsTheInsideOfShells)
     EXPECT_EQ(solid.distanceToCapsule(centre, centre, 0.1), 0.0);
     EXPECT_NEAR(shell.distanceToCapsule(centre, centre, 0.1), 0.4, 1e-9);
     EXPECT_TRUE(shell.collidesWithCapsule(centre, Eigen::Vector3d(0.5, 0.5, 1.5), 0.01));
+}
+
+TEST(MeshObstacle, DistancesFromSeveralThreadsAtOnceAreTheOnesFromOne)
+{
+    // The distance queries' trees are built on the first one, from whichever thread asks.
+    const TriangleMesh cube = readMeshFile(file("unit_cube.obj"));
+    const auto environment = [&cube] {
+        return std::make_unique<ObstacleEnvironment>(std::vector<Sphere>{{Eigen::Vector3d(3, 0.5, 0.5), 0.5}},
+                                                     std::vector<AlignedBox>{}, std::vector<TriangleMesh>{cube});
+    };
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k < 64; ++k)
+        points.emplace_back(-1.0 + 0.08 * k, 0.5, 0.2 + 0.01 * k);
+    const Eigen::Vector3d offset(0.0, 0.3, 0.0);
+    const auto distances = [&points, &offset](const ObstacleEnvironment &obstacles) {
+        std::vector<double> result;
+        for (const Eigen::Vector3d &p : points)
+            result.push_back(obstacles.distanceToCapsule(p, p + offset, 0.05));
+        return result;
+    };
+    const std::vector<double> expected = distances(*environment());
+    EXPECT_EQ(std::count(expected.begin(), expected.end(), 0.0), 27);  // touching, inside, or clear
+    const auto shared = environment();
+    EXPECT_TRUE(shared->collidesWithCapsule(points[12], points[12] + offset, 0.05));  // collisions come first
+    std::vector<double> first, second;
+    std::thread other([&] { second = distances(*shared); });
+    first = distances(*shared);
+    other.join();
+    EXPECT_EQ(first, expected);
+    EXPECT_EQ(second, expected);
 }
 
 TEST(MeshObstacle, ItsClearanceKeepsTheNeedleFartherFromThatObstacleOnly)

@@ -6,11 +6,13 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision_object.h>
 
 #include <Eigen/Geometry>
 #include <limits>
+#include <mutex>
 
 namespace needleplan
 {
@@ -25,9 +27,11 @@ namespace needleplan
             return transform;
         }
 
+        /** The mesh as an FCL bounding-volume tree of \e BV boxes. */
+        template <typename BV>
         Geometry meshGeometry(const TriangleMesh &mesh)
         {
-            auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+            auto model = std::make_shared<fcl::BVHModel<BV>>();
             std::vector<fcl::Triangle> triangles;
             for (const Eigen::Vector3i &t : mesh.triangles)
                 triangles.emplace_back(std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2]));
@@ -56,21 +60,63 @@ namespace needleplan
         }
     }  // namespace
 
-    struct ObstacleEnvironment::Impl
+    /** The obstacles as FCL objects in a broad-phase tree. */
+    struct FclScene
     {
         std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-        std::vector<AlignedBox> bounds;
-        std::vector<TriangleMesh> meshes;  // the solid ones, for their insides
-        std::vector<AlignedBox> meshBounds;
-        std::vector<Sphere> spheres;
-        std::vector<AlignedBox> boxes;
         fcl::DynamicAABBTreeCollisionManagerd manager;
 
-        void add(Geometry geometry, const fcl::Transform3d &pose, const AlignedBox &box)
+        void add(Geometry geometry, const fcl::Transform3d &pose)
         {
             objects.push_back(std::make_unique<fcl::CollisionObjectd>(std::move(geometry), pose));
             objects.back()->computeAABB();
-            bounds.push_back(box);
+        }
+
+        void setup()
+        {
+            std::vector<fcl::CollisionObjectd *> raw;
+            for (const auto &object : objects)
+                raw.push_back(object.get());
+            manager.registerObjects(raw);
+            manager.setup();
+        }
+    };
+
+    struct ObstacleEnvironment::Impl
+    {
+        /** For collisions: the meshes in OBB trees, for which FCL bounds a capsule in closed form
+            (it fits an OBBRSS to the capsule's bounding vertices, an eigen-decomposition per query,
+            10 % of the prostate example's time). OBBRSS tests overlaps by its OBB alone: the
+            same boxes, the same answers. */
+        FclScene collision;
+        /** For distances, which FCL has for OBBRSS trees but not for OBB ones: built on the
+            first distance query (the search asks none). */
+        mutable FclScene distance;
+        mutable std::once_flag distanceBuilt;
+        std::vector<AlignedBox> bounds;
+        std::vector<TriangleMesh> allMeshes;   // every mesh, for the distance scene
+        std::vector<std::size_t> solidMeshes;  // the closed ones' places in allMeshes, for their insides
+        std::vector<AlignedBox> solidBounds;
+        std::vector<Sphere> spheres;
+        std::vector<AlignedBox> boxes;
+
+        /** Adds the spheres and boxes to \e scene, then the meshes in \e BV trees. */
+        template <typename BV>
+        void fill(FclScene &scene) const
+        {
+            for (const Sphere &s : spheres)
+                scene.add(std::make_shared<fcl::Sphered>(s.radius), translation(s.center));
+            for (const AlignedBox &b : boxes)
+                scene.add(std::make_shared<fcl::Boxd>(b.max - b.min), translation(0.5 * (b.min + b.max)));
+            for (const TriangleMesh &m : allMeshes)
+                scene.add(meshGeometry<BV>(m), fcl::Transform3d::Identity());
+            scene.setup();
+        }
+
+        fcl::DynamicAABBTreeCollisionManagerd &distanceManager() const
+        {
+            std::call_once(distanceBuilt, [this] { fill<fcl::OBBRSSd>(distance); });
+            return distance.manager;
         }
     };
 
@@ -79,33 +125,29 @@ namespace needleplan
       : impl_(std::make_unique<Impl>())
     {
         for (const Sphere &s : spheres)
-            impl_->add(std::make_shared<fcl::Sphered>(s.radius), translation(s.center),
-                       {s.center.array() - s.radius, s.center.array() + s.radius});
+            impl_->bounds.push_back({s.center.array() - s.radius, s.center.array() + s.radius});
         for (const AlignedBox &b : boxes)
-            impl_->add(std::make_shared<fcl::Boxd>(b.max - b.min), translation(0.5 * (b.min + b.max)), b);
+            impl_->bounds.push_back(b);
         for (const TriangleMesh &m : meshes)
-            impl_->add(meshGeometry(m), fcl::Transform3d::Identity(), m.bounds());
-        std::vector<fcl::CollisionObjectd *> raw;
-        for (const auto &object : impl_->objects)
-            raw.push_back(object.get());
-        impl_->manager.registerObjects(raw);
-        impl_->manager.setup();
+            impl_->bounds.push_back(m.bounds());
         impl_->spheres = std::move(spheres);
         impl_->boxes = std::move(boxes);
         // A shell has no inside: only its triangles, in the tree, block.
         for (std::size_t m = 0; m < meshes.size(); ++m)
             if (m >= surfaces.size() || surfaces[m] == MeshSurface::Solid)
             {
-                impl_->meshBounds.push_back(meshes[m].bounds());
-                impl_->meshes.push_back(std::move(meshes[m]));
+                impl_->solidMeshes.push_back(m);
+                impl_->solidBounds.push_back(meshes[m].bounds());
             }
+        impl_->allMeshes = std::move(meshes);
+        impl_->fill<fcl::OBBd>(impl_->collision);
     }
 
     ObstacleEnvironment::~ObstacleEnvironment() = default;
 
     std::size_t ObstacleEnvironment::size() const
     {
-        return impl_->objects.size();
+        return impl_->bounds.size();
     }
 
     bool ObstacleEnvironment::mayTouch(const AlignedBox &box) const
@@ -121,20 +163,20 @@ namespace needleplan
     {
         fcl::CollisionObjectd capsule = capsuleObject(a, b, radius);
         fcl::DefaultCollisionData<double> data;
-        impl_->manager.collide(&capsule, &data, fcl::DefaultCollisionFunction<double>);
+        impl_->collision.manager.collide(&capsule, &data, fcl::DefaultCollisionFunction<double>);
         return data.result.isCollision();
     }
 
     double ObstacleEnvironment::distanceToCapsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
                                                   double radius) const
     {
-        if (impl_->objects.empty())
+        if (impl_->bounds.empty())
             return std::numeric_limits<double>::infinity();
         if (collidesWithCapsule(a, b, radius) || contains(a))
             return 0.0;
         fcl::CollisionObjectd capsule = capsuleObject(a, b, radius);
         fcl::DefaultDistanceData<double> data;
-        impl_->manager.distance(&capsule, &data, fcl::DefaultDistanceFunction<double>);
+        impl_->distanceManager().distance(&capsule, &data, fcl::DefaultDistanceFunction<double>);
         return std::max(0.0, data.result.min_distance);
     }
 
@@ -146,8 +188,8 @@ namespace needleplan
         for (const AlignedBox &b : impl_->boxes)
             if (b.contains(p))
                 return true;
-        for (std::size_t m = 0; m < impl_->meshes.size(); ++m)
-            if (impl_->meshBounds[m].contains(p) && impl_->meshes[m].contains(p))
+        for (std::size_t k = 0; k < impl_->solidMeshes.size(); ++k)
+            if (impl_->solidBounds[k].contains(p) && impl_->allMeshes[impl_->solidMeshes[k]].contains(p))
                 return true;
         return false;
     }
