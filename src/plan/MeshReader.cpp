@@ -4,6 +4,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -146,18 +147,26 @@ namespace needleplan
             return UnknownMeshName(what, index);
         }
 
-        /** assimp 5.2's PLY reader never returns on a header without end_header. */
+        std::string lowerCase(std::string text)
+        {
+            std::transform(text.begin(), text.end(), text.begin(),
+                           [](unsigned char c) { return char(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); });
+            return text;
+        }
+
+        /** assimp 5.2's PLY reader never returns on a header without end_header. It takes a file
+            for PLY by its extension or by "ply" in any case at its start (as "PLY" too). */
         void requireCompletePlyHeader(const std::string &path)
         {
             std::ifstream in(path, std::ios::binary);
-            std::string head(3, '\0');
-            if (!in.read(head.data(), 3) || head != "ply")
-                return;
             // A header is text lines; a megabyte holds any real one.
             std::string header(std::size_t(1) << 20, '\0');
             in.read(header.data(), std::streamsize(header.size()));
-            header.resize(std::size_t(in.gcount()));
-            if (header.find("end_header") == std::string::npos)
+            header = lowerCase(header.substr(0, std::size_t(in.gcount())));
+            const std::size_t start = header.find_first_not_of(" \t\r\n");
+            const bool ply = lowerCase(std::filesystem::path(path).extension().string()) == ".ply" ||
+                             (start != std::string::npos && header.compare(start, 3, "ply") == 0);
+            if (ply && header.find("end_header") == std::string::npos)
                 throw MeshError("mesh file '" + path + "': cannot be read: a PLY header without end_header");
         }
 

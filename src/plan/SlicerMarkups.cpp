@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -135,13 +134,42 @@ namespace needleplan
             }
         }
 
+        /** True if \e text ends in a run of at least one decimal digit, which is taken off. */
+        bool takeDigits(std::string &text)
+        {
+            const std::size_t end = text.size();
+            while (!text.empty() && text.back() >= '0' && text.back() <= '9')
+                text.pop_back();
+            return text.size() < end;
+        }
+
+        /** True if \e text ends in \e suffix, which is taken off. */
+        bool takeSuffix(std::string &text, const std::string &suffix)
+        {
+            if (text.size() < suffix.size() || text.compare(text.size() - suffix.size(), suffix.size(), suffix) != 0)
+                return false;
+            text.resize(text.size() - suffix.size());
+            return true;
+        }
+
+        /** Slicer's test (vtkMRMLMarkupsJsonStorageNode): any 1.x.y schema, case-insensitively,
+            "...markups-schema-v1.x.y.json" with any '#' after it. Read from the end, not by
+            std::regex, whose matcher recurses once per character (a long id overflowed the stack). */
+        bool isMarkupsSchemaV1(std::string id)
+        {
+            std::transform(id.begin(), id.end(), id.begin(),
+                           [](unsigned char c) { return char(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); });
+            while (!id.empty() && id.back() == '#')
+                id.pop_back();
+            return takeSuffix(id, ".json") && takeDigits(id) && takeSuffix(id, ".") && takeDigits(id) &&
+                   takeSuffix(id, "markups-schema-v1.");
+        }
+
         void checkSchema(const Field &root)
         {
             const Field schema = root.at("@schema", "a Slicer markups file names its schema");
             const std::string id = schema.string();
-            // Slicer accepts any 1.x.y schema, case-insensitively (vtkMRMLMarkupsJsonStorageNode).
-            static const std::regex accepted(R"(.*markups-schema-v1\.[0-9]+\.[0-9]+\.json#*$)", std::regex::icase);
-            if (!std::regex_match(id, accepted))
+            if (!isMarkupsSchemaV1(id))
                 schema.fail("is " + quotedText(id) + ", not a Slicer markups schema 1.x.y (" + kMarkupsSchema + ")");
         }
 

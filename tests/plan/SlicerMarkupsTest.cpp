@@ -140,6 +140,25 @@ TEST(SlicerMarkups, DefaultsFollowTheSchema)
     EXPECT_EQ(parseMarkupsPoints(doc.dump(), CoordinateSystem::RAS).size(), 3u);
 }
 
+TEST(SlicerMarkups, AnySchema1xyIsReadAsSlicerReadsIt)
+{
+    const auto schemaError = [](const std::string &schema) {
+        return readError([&schema](json &d) { d["@schema"] = schema; });
+    };
+    const std::string base = "https://example.org/Schema/markups-schema-v";
+    for (const std::string accepted : {"1.0.3.json#", "1.0.3.json", "1.12.40.json###", "1.0.0.JSON#"})
+        EXPECT_EQ(schemaError(base + accepted), "no error") << accepted;
+    EXPECT_EQ(schemaError("MARKUPS-SCHEMA-V1.1.0.json"), "no error");
+    const std::string stem = "https://example.org/Schema/markups-schema-";
+    for (const std::string refused :
+         {"v2.0.3.json#", "v1.0.json#", "v1..3.json", "v1.0.3.jsonx", "v1.0.3.json#x", "v1.a.3.json", "1.0.3.json"})
+        EXPECT_NE(schemaError(stem + refused).find("not a Slicer markups schema 1.x.y"), std::string::npos) << refused;
+    // std::regex's matcher recursed once per character: a long id overflowed the stack.
+    const std::string longId(200000, 'x');
+    EXPECT_NE(schemaError(longId).find("field '@schema': is \"xxx"), std::string::npos);
+    EXPECT_EQ(schemaError(longId + "markups-schema-v1.0.3.json#"), "no error");
+}
+
 TEST(SlicerMarkups, ErrorsNameTheFieldAndTheFile)
 {
     EXPECT_EQ(readError("{\"@schema\": 1,"),

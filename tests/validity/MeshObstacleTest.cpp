@@ -329,13 +329,14 @@ TEST(MeshObstacle, BadInputsNameTheField)
 
 TEST(MeshObstacle, BrokenFilesAreOneLineErrorsAsShellsAndSolids)
 {
-    // assimp crashes on the first two, never returns on the third, and its post-processing drops
-    // the NaN vertex of the fourth and invents a vertex for the fifth's index: the reader checks
+    // assimp crashes on the first two, never returns on the third and fourth ("PLY"), and its post-processing drops
+    // the NaN vertex of the fifth and invents a vertex for the sixth's index: the reader checks
     // the file's own data first.
     const std::vector<std::pair<std::string, std::string>> broken = {
         {"broken_truncated_binary.ply", "cannot be read: "},
         {"broken_truncated_ascii.ply", "cannot be read: a face without vertices"},
         {"broken_header_only.ply", "cannot be read: a PLY header without end_header"},
+        {"broken_header_upper_case.ply", "cannot be read: a PLY header without end_header"},
         {"broken_nan_vertex.obj", "has a non-finite vertex"},
         {"broken_index_out_of_range.ply", "cannot be read: "},
     };
