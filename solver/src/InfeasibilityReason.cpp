@@ -69,15 +69,16 @@ namespace needleplan::detail
             return found || sweep.bestPort().has_value();
         }
 
-        /** Why no plan exists when plans exist without the limits (the limits named). */
+        /** Why the search finds no plan when it finds plans without the limits (the limits named). */
         std::string limitsReason(const std::vector<std::string> &binding)
         {
             std::string names;
             for (const std::string &n : binding)
                 names += (names.empty() ? "" : ", ") + n;
-            return binding.empty()
-                       ? "plans exist, but none meets the clinical limits together; each alone can be met."
-                       : "plans exist, but none meets " + names + (binding.size() > 1 ? " (each alone)." : ".");
+            return binding.empty() ? "the search finds plans, but none that meets the clinical limits together; each "
+                                     "alone can be met."
+                                   : "the search finds plans, but none that meets " + names +
+                                         (binding.size() > 1 ? " (each alone)." : ".");
         }
     }  // namespace
 

@@ -1322,7 +1322,8 @@ namespace
         ASSERT_TRUE(planText) << describe(run);
         const auto doc = parseJson(*planText);
         ASSERT_TRUE(doc && doc->is_object()) << *planText;
-        EXPECT_EQ(doc->value("reason", std::string()), "plans exist, but none meets limits.max_spins.") << *planText;
+        EXPECT_EQ(doc->value("reason", std::string()), "the search finds plans, but none that meets limits.max_spins.")
+            << *planText;
 
         std::vector<std::pair<unsigned long, unsigned long>> lines;  // (done, total) per progress line
         std::istringstream err(run.err);
