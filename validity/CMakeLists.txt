@@ -2,6 +2,7 @@
 # arc checks composed (makeArcValidator). Depends on the core and FCL.
 add_library(needleplan_validity
   src/ObstacleEnvironment.cpp
+  src/MeshInside.cpp
   src/FclArcValidator.cpp
   src/ProblemArcValidator.cpp
   src/PathClearance.cpp

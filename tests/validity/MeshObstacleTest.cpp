@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <random>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -234,6 +235,76 @@ TEST(MeshObstacle, DistancesFromSeveralThreadsAtOnceAreTheOnesFromOne)
     other.join();
     EXPECT_EQ(first, expected);
     EXPECT_EQ(second, expected);
+}
+
+namespace
+{
+    /** Points about \e mesh: spread over its bounding box and beyond, and close to its surface
+        (about vertices and off face centres, 1e-3 to 1e-12 of its size away). */
+    std::vector<Eigen::Vector3d> pointsAbout(const TriangleMesh &mesh, unsigned seed)
+    {
+        std::mt19937 rng(seed);
+        const AlignedBox box = mesh.bounds();
+        const Eigen::Vector3d size = box.max - box.min;
+        std::uniform_real_distribution<double> unit(0.0, 1.0), signedUnit(-1.0, 1.0);
+        std::vector<Eigen::Vector3d> points;
+        for (int k = 0; k < 1500; ++k)
+            points.push_back(box.min - 0.1 * size +
+                             (1.2 * size).cwiseProduct(Eigen::Vector3d(unit(rng), unit(rng), unit(rng))));
+        for (std::size_t k = 0; k < 300; ++k)
+        {
+            const Eigen::Vector3i &t = mesh.triangles[std::size_t(rng()) % mesh.triangles.size()];
+            const Eigen::Vector3d a = mesh.vertices[std::size_t(t[0])], b = mesh.vertices[std::size_t(t[1])],
+                                  c = mesh.vertices[std::size_t(t[2])];
+            const Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+            const Eigen::Vector3d random =
+                Eigen::Vector3d(signedUnit(rng), signedUnit(rng), signedUnit(rng)).normalized();
+            for (double away : {1e-3, 1e-6, 1e-9, 1e-12})
+            {
+                const double d = away * size.maxCoeff();
+                points.push_back((a + b + c) / 3.0 + d * normal);
+                points.push_back((a + b + c) / 3.0 - d * normal);
+                points.push_back(a + d * random);
+            }
+        }
+        return points;
+    }
+
+    /** How many of \e points the environment of \e mesh alone finds inside other than
+        TriangleMesh::contains() does, asked twice (the second time from the cells it kept). */
+    std::size_t insideDisagreements(const TriangleMesh &mesh, const std::vector<Eigen::Vector3d> &points,
+                                    std::size_t &inside)
+    {
+        const ObstacleEnvironment environment({}, {}, {mesh});
+        std::size_t disagreements = 0;
+        inside = 0;
+        for (int pass = 0; pass < 2; ++pass)
+            for (const Eigen::Vector3d &p : points)
+            {
+                const bool expected = mesh.contains(p);
+                inside += expected && pass == 0 ? 1 : 0;
+                disagreements += environment.contains(p) != expected ? 1 : 0;
+            }
+        return disagreements;
+    }
+}  // namespace
+
+TEST(MeshObstacle, TheEnvironmentFindsTheInsideTheWindingNumberFinds)
+{
+    // The environment keeps the inside of each cell of a grid that the surface does not reach.
+    std::vector<TriangleMesh> meshes = {readMeshFile(file("octahedron.obj")), readMeshFile(file("two_cubes.obj"))};
+    const std::string prostate = kAtlas + "/VH_M_Prostate.glb";
+    if (std::filesystem::exists(prostate))  // concave, 5 990 triangles, in millimetres
+        meshes.push_back(readMeshFile(
+            prostate, {{"VH_M_peripheral_zone_of_prostate_L", "VH_M_peripheral_zone_of_prostate_R"}, 1000.0}));
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+    {
+        const std::vector<Eigen::Vector3d> points = pointsAbout(meshes[m], unsigned(m + 1));
+        std::size_t inside = 0;
+        EXPECT_EQ(insideDisagreements(meshes[m], points, inside), 0u) << "mesh " << m;
+        EXPECT_GT(inside, points.size() / 10) << "mesh " << m;
+        EXPECT_LT(inside, points.size() * 9 / 10) << "mesh " << m;
+    }
 }
 
 TEST(MeshObstacle, ItsClearanceKeepsTheNeedleFartherFromThatObstacleOnly)

@@ -1,5 +1,7 @@
 #include "needleplan/validity/ObstacleEnvironment.h"
 
+#include "MeshInside.h"
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/broadphase/default_broadphase_callbacks.h>
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -94,9 +96,8 @@ namespace needleplan
         mutable FclScene distance;
         mutable std::once_flag distanceBuilt;
         std::vector<AlignedBox> bounds;
-        std::vector<TriangleMesh> allMeshes;   // every mesh, for the distance scene
-        std::vector<std::size_t> solidMeshes;  // the closed ones' places in allMeshes, for their insides
-        std::vector<AlignedBox> solidBounds;
+        std::vector<TriangleMesh> allMeshes;      // every mesh, for the distance scene
+        std::vector<detail::MeshInside> insides;  // the closed ones'
         std::vector<Sphere> spheres;
         std::vector<AlignedBox> boxes;
 
@@ -132,15 +133,14 @@ namespace needleplan
             impl_->bounds.push_back(m.bounds());
         impl_->spheres = std::move(spheres);
         impl_->boxes = std::move(boxes);
-        // A shell has no inside: only its triangles, in the tree, block.
-        for (std::size_t m = 0; m < meshes.size(); ++m)
-            if (m >= surfaces.size() || surfaces[m] == MeshSurface::Solid)
-            {
-                impl_->solidMeshes.push_back(m);
-                impl_->solidBounds.push_back(meshes[m].bounds());
-            }
         impl_->allMeshes = std::move(meshes);
         impl_->fill<fcl::OBBd>(impl_->collision);
+        // A shell has no inside: only its triangles, in the tree, block.
+        const std::size_t firstMesh = impl_->spheres.size() + impl_->boxes.size();
+        impl_->insides.reserve(impl_->allMeshes.size());
+        for (std::size_t m = 0; m < impl_->allMeshes.size(); ++m)
+            if (m >= surfaces.size() || surfaces[m] == MeshSurface::Solid)
+                impl_->insides.emplace_back(impl_->allMeshes[m], *impl_->collision.objects[firstMesh + m]);
     }
 
     ObstacleEnvironment::~ObstacleEnvironment() = default;
@@ -188,8 +188,8 @@ namespace needleplan
         for (const AlignedBox &b : impl_->boxes)
             if (b.contains(p))
                 return true;
-        for (std::size_t k = 0; k < impl_->solidMeshes.size(); ++k)
-            if (impl_->solidBounds[k].contains(p) && impl_->allMeshes[impl_->solidMeshes[k]].contains(p))
+        for (const detail::MeshInside &inside : impl_->insides)
+            if (inside.contains(p))
                 return true;
         return false;
     }
