@@ -227,6 +227,9 @@ namespace
                     order += (order.empty() ? "" : "-") + std::to_string(t);
                 std::ostringstream port;
                 port << std::fixed << std::setprecision(4) << "(" << plan.port.x() << ", " << plan.port.y() << ")";
+                // Several punctures: the first one's port, and how many; the order runs through all.
+                if (const std::size_t punctures = puncturesOf(plan).size(); punctures > 1)
+                    port << " and " << punctures - 1 << " more";
                 row << std::setw(16) << std::fixed << std::setprecision(5) << plan.tissueDamage << std::setw(7)
                     << plan.turns << std::setw(11) << order << std::setw(18) << port.str();
             }

@@ -945,6 +945,36 @@ namespace
         EXPECT_TRUE(report.ok) << report.summary();
     }
 
+    TEST(CliPlan, TheParetoTableSaysHowManyPuncturesARowTakes)
+    {
+        // Two punctures reach the far target without a turn; with one turn a single puncture
+        // reaches all three, for more damage: fewest punctures come first.
+        const fs::path problem = writeProblem(R"({"needle": {"radius": 1.5},
+            "targets": [[0.0, 0.0, 1.0], [0.3, 0.2, 1.2], [5.0, 0.0, 1.0]],
+            "ports": {"x": [0.0, 5.0], "y": [0.0, 0.0], "z": 0.0, "grid": [6, 1]},
+            "search": {"rotation_samples": 31, "max_punctures": 2}})");
+        const SolvedFiles s = solve(problem, {"--quiet", "--pareto", "1", "--threads", "1"});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        const std::size_t table = s.run.out.find("Intermediate turns against tissue damage");
+        ASSERT_NE(table, std::string::npos) << s.run.out;
+        std::istringstream rows(s.run.out.substr(table));
+        std::string line, zero, one;
+        while (std::getline(rows, line))
+        {
+            if (line.rfind("  0 ", 0) == 0)
+                zero = line;
+            if (line.rfind("  1 ", 0) == 0)
+                one = line;
+        }
+        EXPECT_NE(zero.find(") and 1 more"), std::string::npos) << s.run.out;
+        ASSERT_FALSE(one.empty()) << s.run.out;
+        EXPECT_EQ(one.find("more"), std::string::npos) << s.run.out;
+        EXPECT_EQ(one.find("no plan"), std::string::npos) << s.run.out;
+        const replay::Report report =
+            replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+        EXPECT_TRUE(report.ok) << report.summary();
+    }
+
     TEST(CliPlan, ThreadCountDoesNotChangeTheFiles)
     {
         const fs::path problem = writeProblem(example1Small());
