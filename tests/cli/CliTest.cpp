@@ -170,6 +170,20 @@ namespace
     /** True if \e text has a word "nan", "inf" or "infinity" (any case, any sign), as printed for a
         non-finite double by iostreams, printf or JSON writers. Words such as "infeasible" do not
         count. */
+    /** The --pareto table's row for \e turns in the command line's output (empty if none). */
+    std::string paretoRow(const std::string &out, int turns)
+    {
+        const std::size_t table = out.find("Intermediate turns against tissue damage");
+        if (table == std::string::npos)
+            return {};
+        std::istringstream rows(out.substr(table));
+        const std::string start = "  " + std::to_string(turns) + " ";
+        for (std::string line; std::getline(rows, line);)
+            if (line.rfind(start, 0) == 0)
+                return line;
+        return {};
+    }
+
     bool hasNonFinite(const std::string &text)
     {
         std::string word;
@@ -926,17 +940,8 @@ namespace
         const SolvedFiles s = solve(problem, {"--quiet", "--pareto", "1"});
         ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
         EXPECT_NE(s.run.out.find("(to a turn)"), std::string::npos) << s.run.out;
-        const std::size_t table = s.run.out.find("Intermediate turns against tissue damage");
-        ASSERT_NE(table, std::string::npos) << s.run.out;
-        std::istringstream rows(s.run.out.substr(table));
-        std::string line, zero, one;
-        while (std::getline(rows, line))
-        {
-            if (line.rfind("  0 ", 0) == 0)
-                zero = line;
-            if (line.rfind("  1 ", 0) == 0)
-                one = line;
-        }
+        ASSERT_NE(s.run.out.find("Intermediate turns against tissue damage"), std::string::npos) << s.run.out;
+        const std::string zero = paretoRow(s.run.out, 0), one = paretoRow(s.run.out, 1);
         EXPECT_NE(zero.find("no plan"), std::string::npos) << s.run.out;
         EXPECT_EQ(one.find("no plan"), std::string::npos) << s.run.out;
         EXPECT_FALSE(hasNonFinite(s.run.out));
@@ -955,17 +960,8 @@ namespace
             "search": {"rotation_samples": 31, "max_punctures": 2}})");
         const SolvedFiles s = solve(problem, {"--quiet", "--pareto", "1", "--threads", "1"});
         ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
-        const std::size_t table = s.run.out.find("Intermediate turns against tissue damage");
-        ASSERT_NE(table, std::string::npos) << s.run.out;
-        std::istringstream rows(s.run.out.substr(table));
-        std::string line, zero, one;
-        while (std::getline(rows, line))
-        {
-            if (line.rfind("  0 ", 0) == 0)
-                zero = line;
-            if (line.rfind("  1 ", 0) == 0)
-                one = line;
-        }
+        ASSERT_NE(s.run.out.find("Intermediate turns against tissue damage"), std::string::npos) << s.run.out;
+        const std::string zero = paretoRow(s.run.out, 0), one = paretoRow(s.run.out, 1);
         EXPECT_NE(zero.find(") and 1 more"), std::string::npos) << s.run.out;
         ASSERT_FALSE(one.empty()) << s.run.out;
         EXPECT_EQ(one.find("more"), std::string::npos) << s.run.out;
