@@ -30,9 +30,9 @@ namespace needleplan
         }
     }  // namespace
 
-    double drawnPathSpacing(double radius)
+    double drawnPathSpacing(double radius, double pathLength)
     {
-        return std::min(1.0, radius / 50.0);
+        return std::max(std::min(1.0, radius / 50.0), pathLength / double(kMostDrawnPoints));
     }
 
     std::size_t arcSteps(double radius, double angle, double maxSpacing)

@@ -16,7 +16,7 @@ namespace needleplan
     {
         std::vector<TipSample> pathSamples(const Plan &plan)
         {
-            return sampleTipMotion(plan, drawnPathSpacing(plan.radius));
+            return sampleTipMotion(plan, drawnPathSpacing(plan.radius, plan.tissueDamage + plan.retractionLength));
         }
 
         bool isInsert(const Plan &plan, int step)

@@ -447,8 +447,11 @@ TEST(PathResampling, ArcStepsAreTheFewestWithShortEnoughChords)
     }
     EXPECT_EQ(arcSteps(10.0, 3.0, 25.0), 1u);  // no chord of a 10 mm circle is longer than 20 mm
     EXPECT_EQ(arcSteps(10.0, 0.0, 1.0), 1u);
-    EXPECT_DOUBLE_EQ(drawnPathSpacing(100.0), 1.0);
-    EXPECT_DOUBLE_EQ(drawnPathSpacing(20.0), 0.4);
+    EXPECT_DOUBLE_EQ(drawnPathSpacing(100.0, 250.0), 1.0);
+    EXPECT_DOUBLE_EQ(drawnPathSpacing(20.0, 250.0), 0.4);
+    EXPECT_DOUBLE_EQ(drawnPathSpacing(20.0, 0.0), 0.4);
+    // A path of a kilometre in millimetres: 100 000 points at most, not a million.
+    EXPECT_DOUBLE_EQ(drawnPathSpacing(1.5e5, 1e6), 1e6 / double(kMostDrawnPoints));
     EXPECT_THROW(arcSteps(0.0, 1.0, 1.0), std::invalid_argument);
     EXPECT_THROW(arcSteps(1.0, -1.0, 1.0), std::invalid_argument);
     EXPECT_THROW(arcSteps(1.0, 1.0, 0.0), std::invalid_argument);
@@ -535,7 +538,7 @@ TEST(TubeMesh, AStraightTubeIsAClosedPrism)
 TEST(TubeMesh, FollowsASampledArcWithoutTwisting)
 {
     const double R = 60, r = 0.5;
-    const auto line = sampledArc(R, 1.2, drawnPathSpacing(R));
+    const auto line = sampledArc(R, 1.2, drawnPathSpacing(R, 0.0));
     const TriangleMesh mesh = tubeMesh(line, r, 16);
     EXPECT_EQ(mesh.openEdges(), 0u);
     expectRadius(mesh, line, r);
@@ -595,7 +598,7 @@ TEST(TubeMesh, WritesPlyAndStlThatReadBack)
 {
     const fs::path dir = scratch("tube");
     const double R = 40, r = 0.5;
-    const auto line = sampledArc(R, 0.8, drawnPathSpacing(R));
+    const auto line = sampledArc(R, 0.8, drawnPathSpacing(R, 0.0));
     const TriangleMesh mesh = tubeMesh(line, r, 16);
     for (const char *name : {"channel.ply", "channel.stl", "CHANNEL.PLY"})
     {

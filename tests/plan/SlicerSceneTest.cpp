@@ -114,7 +114,7 @@ TEST(SlicerScene, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
         EXPECT_EQ(c.at("positionStatus"), "defined");
         points.emplace_back(c.at("position").at(0), c.at("position").at(1), c.at("position").at(2));
     }
-    const double spacing = drawnPathSpacing(plan.radius);
+    const double spacing = drawnPathSpacing(plan.radius, plan.tissueDamage + plan.retractionLength);
     for (std::size_t k = 1; k < points.size(); ++k)
         EXPECT_LE((points[k] - points[k - 1]).norm(), spacing * (1.0 + 1e-12)) << k;
     EXPECT_LT((points.front() - plan.port).norm(), 1e-12);

@@ -13,9 +13,14 @@
 
 namespace needleplan
 {
-    /** \brief The spacing docs/format.md asks of a drawn path: 1 mm, or R/50 for a tighter
-        curvature radius R (mm), so that a spline through the points stays on the arcs. */
-    double drawnPathSpacing(double radius);
+    /** \brief The most points drawnPathSpacing() asks of one drawn path. */
+    constexpr std::size_t kMostDrawnPoints = 100000;
+
+    /** \brief The spacing docs/format.md asks of a drawn path \e pathLength long: 1 mm, or R/50
+        for a tighter curvature radius R (mm), so that a spline through the points stays on the
+        arcs; but never below pathLength / kMostDrawnPoints, so that a path of a problem at an
+        enormous scale (R in metres read as millimetres) stays a file Slicer can draw. */
+    double drawnPathSpacing(double radius, double pathLength);
 
     /** \brief The fewest equal steps that cut an arc of radius \e radius and angle \e angle
         (radians, >= 0) into chords no longer than \e maxSpacing: the least n with

@@ -25,7 +25,7 @@ namespace needleplan
     }  // namespace slicer_files
 
     /** \brief The tip's whole path through \e plan (one puncture) (the port, every insertion and retraction),
-        as points no farther apart than drawnPathSpacing(plan.radius) along it, with repeated
+        as points no farther apart than drawnPathSpacing(plan.radius, its length) along it, with repeated
         points (a spin in place) dropped: the control points of the Slicer curve. Every target
         is one of them (to the plan's round-off). */
     std::vector<Eigen::Vector3d> slicerPathPoints(const Plan &plan);
