@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 namespace needleplan
 {
@@ -123,6 +125,81 @@ namespace needleplan
                     lengths.push_back(x + w);  // the boundary: a single arc of radius R
             }
         }
+
+        /** Increasing, candidates closer than kSameParam taken once. */
+        void sortOnce(std::vector<double> &params)
+        {
+            std::sort(params.begin(), params.end());
+            params.erase(
+                std::unique(params.begin(), params.end(), [](double a, double b) { return b - a <= kSameParam; }),
+                params.end());
+        }
+
+        /** Where a limit's verdict on the CS path from a channel point changes. */
+        enum class Verdict
+        {
+            Unreachable,
+            Allowed,
+            Refused
+        };
+
+        Verdict verdictAt(const CsPath &insertion, double u, const Eigen::Vector3d &target,
+                          const std::function<bool(const CsPath &)> &allowed)
+        {
+            const CsPath path = shortestCsPath(insertion.frameAt(u), target, insertion.arc.radius);
+            if (!path.reachable)
+                return Verdict::Unreachable;
+            return allowed(path) ? Verdict::Allowed : Verdict::Refused;
+        }
+
+        /** The change of allowed(path) in [a, b] (allowed at one end alone), bisected to the
+            last double: its allowed end, and the verdict just past it. */
+        std::pair<double, Verdict> allowedEnd(const CsPath &insertion, double a, double b, bool allowedAtA,
+                                              const Eigen::Vector3d &target,
+                                              const std::function<bool(const CsPath &)> &allowed)
+        {
+            double in = allowedAtA ? a : b, out = allowedAtA ? b : a;
+            Verdict past = verdictAt(insertion, out, target, allowed);
+            for (;;)
+            {
+                const double middle = 0.5 * (in + out);
+                if (middle == in || middle == out)
+                    return {in, past};
+                const Verdict verdict = verdictAt(insertion, middle, target, allowed);
+                if (verdict == Verdict::Allowed)
+                    in = middle;
+                else
+                    std::tie(out, past) = std::make_pair(middle, verdict);
+            }
+        }
+
+        /** The ends of the allowed stretches of [0, upTo] where a limit, not the torus, ends
+            them and L falls towards it. The scan's points: every kScanStep and \e candidates. */
+        void limitEnds(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                       const std::function<bool(const CsPath &)> &allowed, std::vector<double> &out)
+        {
+            if (!(upTo > kSameParam))
+                return;
+            std::vector<double> points(out);
+            const unsigned n = unsigned(std::max(2.0, std::ceil(upTo / kScanStep)));
+            for (unsigned i = 0; i <= n; ++i)
+                points.push_back(i == n ? upTo : upTo * double(i) / double(n));
+            std::sort(points.begin(), points.end());
+            bool previous = verdictAt(insertion, points.front(), target, allowed) == Verdict::Allowed;
+            for (std::size_t i = 1; i < points.size(); ++i)
+            {
+                const bool now = verdictAt(insertion, points[i], target, allowed) == Verdict::Allowed;
+                if (now != previous)
+                {
+                    const auto [end, past] = allowedEnd(insertion, points[i - 1], points[i], previous, target, allowed);
+                    const double slope = boundedTurningSlope(insertion, end, target);
+                    // A minimum over the allowed points: L falls up to the end of the stretch.
+                    if (past == Verdict::Refused && (previous ? slope < 0.0 : slope > 0.0))
+                        out.push_back(end);
+                }
+                previous = now;
+            }
+        }
     }  // namespace
 
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target)
@@ -143,9 +220,18 @@ namespace needleplan
             for (double s : lengths)
                 params.push_back(s >= insertion.straight ? insertion.endParam() : arc.angle + s / arc.radius);
         }
-        std::sort(params.begin(), params.end());
-        params.erase(std::unique(params.begin(), params.end(), [](double a, double b) { return b - a <= kSameParam; }),
-                     params.end());
+        sortOnce(params);
+        return params;
+    }
+
+    std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                                             const std::function<bool(const CsPath &)> &allowed)
+    {
+        std::vector<double> params = boundedTurningPoints(insertion, upTo, target);
+        const std::size_t unlimited = params.size();
+        limitEnds(insertion, std::min(upTo, insertion.endParam()), target, allowed, params);
+        if (params.size() > unlimited)
+            sortOnce(params);
         return params;
     }
 

@@ -463,7 +463,7 @@ namespace needleplan::detail
         paths.clear();
         const Eigen::Vector3d &point = targets_[std::size_t(target)];
         const CsPath channel = tree.insertionOf(on);
-        for (double u : boundedTurningPoints(channel, upTo, point))
+        for (double u : turningPointsWithinLimits(channel, upTo, point))
         {
             const CsPath path = shortestCsPath(channel.frameAt(u), point, radius_);
             // A zero-length insertion would be a target on the channel itself.
@@ -472,6 +472,17 @@ namespace needleplan::detail
                 paths.emplace_back(u, path);
         }
         return paths;
+    }
+
+    std::vector<double> ChainGrowth::turningPointsWithinLimits(const CsPath &channel, double upTo,
+                                                               const Eigen::Vector3d &target) const
+    {
+        const SearchLimits &limits = settings_.limits;
+        if (!limits.maxArcAngle && !limits.maxZ)
+            return boundedTurningPoints(channel, upTo, target);
+        return boundedTurningPoints(channel, upTo, target, [this](const CsPath &path) {
+            return withinInsertionLimits(path.arc, path.straight);
+        });
     }
 
     Arc ChainGrowth::extendedLeg(Arc arc)

@@ -303,6 +303,10 @@ namespace needleplan::detail
             from \e cache if it holds them, else found (and kept there, if given). */
         const std::vector<std::pair<double, CsPath>> &boundedPathsFrom(const CandidateTree &tree, int on, double upTo,
                                                                       int target, TurnCache *cache) const;
+        /** boundedTurningPoints() on \e channel cut at \e upTo, with the ends of the stretches
+            the limits on one insertion allow where such limits are set. */
+        std::vector<double> turningPointsWithinLimits(const CsPath &channel, double upTo,
+                                                      const Eigen::Vector3d &target) const;
         /** True if an insertion (arc, then \e straight) keeps to the limits on any one insertion. */
         bool withinInsertionLimits(const Arc &arc, double straight) const;
         /** The validator's answer on a node's arc and straight piece. */

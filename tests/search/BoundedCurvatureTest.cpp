@@ -18,7 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 using namespace needleplan;
@@ -130,6 +132,72 @@ TEST(BoundedCurvature, TurningPointsHoldTheMinimumOfADenseScan)
     EXPECT_GT(compared, 1000);
 }
 
+TEST(BoundedCurvature, TurningPointsUnderLimitsHoldTheEndsOfTheAllowedStretches)
+{
+    // Under a limit on the next insertion's arc angle, or on its depth, the least L over a
+    // stretch of allowed points may lie where a refusal ends it, which is no minimum of L: a
+    // dense scan's every such stretch end has a candidate there, as short and itself allowed.
+    std::mt19937_64 rng(20261225);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    constexpr int kSamples = 4000;
+    int ends = 0, newCandidates = 0;
+    for (int trial = 0; trial < 3000; ++trial)
+    {
+        const double radius = 0.5 + 2.0 * unit(rng);
+        const Eigen::Vector3d heading = randomUnit(rng);
+        const TipFrame start(Eigen::Vector3d::Zero(), heading, heading.cross(randomUnit(rng)).normalized());
+        CsPath insertion;
+        insertion.reachable = true;
+        insertion.arc = Arc::fromTip(start, radius, trial % 5 == 0 ? 0.0 : kPi * unit(rng));
+        insertion.straight = trial % 3 == 0 ? 0.0 : 2.0 * radius * unit(rng);
+        const Eigen::Vector3d target =
+            3.0 * radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        const double maxSweep = kPi * (0.05 + 0.9 * unit(rng));
+        const double maxZ = target.z() + radius * unit(rng);
+        const bool byDepth = trial % 2 == 1;
+        const auto allowed = [&](const CsPath &path) {
+            if (!byDepth)
+                return path.arc.angle <= maxSweep;
+            const double endZ = path.arc.end().z() + path.straight * path.arc.headingAt(path.arc.angle).z();
+            return path.arc.rangeAlong(Eigen::Vector3d::UnitZ()).second <= maxZ && endZ <= maxZ;
+        };
+        const double upTo = insertion.endParam();
+        const std::vector<double> candidates = boundedTurningPoints(insertion, upTo, target, allowed);
+        newCandidates += int(candidates.size() - boundedTurningPoints(insertion, upTo, target).size());
+        std::vector<CsPath> paths;
+        for (int i = 0; i <= kSamples; ++i)
+            paths.push_back(shortestCsPath(insertion.frameAt(upTo * double(i) / kSamples), target, radius));
+        const auto isAllowed = [&](int i) { return paths[std::size_t(i)].reachable && allowed(paths[std::size_t(i)]); };
+        const auto isRefused = [&](int i) {
+            return paths[std::size_t(i)].reachable && !allowed(paths[std::size_t(i)]);
+        };
+        // Sample i ends an allowed stretch where sample i + step is refused and L falls towards it.
+        const auto expectCandidateAt = [&](int i, int step) {
+            const double L = paths[std::size_t(i)].length();
+            if (!isRefused(i + step) || !(L < paths[std::size_t(i - step)].length()) || !isAllowed(i - step))
+                return;
+            ++ends;
+            const double u = upTo * double(i) / kSamples, spacing = upTo / kSamples;
+            bool found = false;
+            for (double c : candidates)
+            {
+                const CsPath path = shortestCsPath(insertion.frameAt(c), target, radius);
+                found = found || (std::abs(c - u) <= spacing && path.reachable && allowed(path) &&
+                                  path.length() <= L + 1e-9 * radius);
+            }
+            EXPECT_TRUE(found) << "trial " << trial << ": no candidate at the allowed stretch's end u = " << u;
+        };
+        for (int i = 1; i < kSamples; ++i)
+            if (isAllowed(i))
+            {
+                expectCandidateAt(i, 1);
+                expectCandidateAt(i, -1);
+            }
+    }
+    EXPECT_GT(ends, 100);
+    EXPECT_GT(newCandidates, 100);
+}
+
 TEST(BoundedCurvature, SlopeIsTheDerivativeOfTheLength)
 {
     // dL/ds in closed form against central differences, on arcs and straight pieces.
@@ -223,6 +291,28 @@ TEST(BoundedCurvature, EveryPlanReplaysWithObstaclesAndLimits)
     }
     EXPECT_GT(plans, 10);
     EXPECT_GT(straightPieces, 0) << "no plan used a straight piece: the battery does not exercise bounded curvature";
+}
+
+TEST(BoundedCurvature, AnArcAngleLimitIsMetWhereTheAllowedTurnsEnd)
+{
+    // Found by a review: from the one port, every CS path at a minimum of its length bends more
+    // than the 30 degrees allowed, yet a plan exists, turning where the bend reaches 30 degrees.
+    Problem problem;
+    problem.radius = 1.5;
+    problem.steering = Steering::BoundedCurvature;
+    problem.targets = {Eigen::Vector3d(0.44339233167785286, 0.31322836085829175, 0.8964051025934597),
+                       Eigen::Vector3d(0.40338696797005813, 0.5381012162199605, 1.7144446394025774),
+                       Eigen::Vector3d(0.7701542001194368, 0.5274640350609942, 1.5679511829130965)};
+    problem.ports = PortGrid{0.5, 0.5, 0.0, 0.0, 0.0, 1, 1};
+    problem.rotationSamples = 271;
+    problem.tissue = AlignedBox{Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(1.0, 1.0, 2.0)};
+    problem.limits.maxArcAngleDeg = 30.0;
+    problem = parseProblem(problemToJson(problem), "arc limit", ".");
+    const Solution solution = solveProblem(problem, 1);
+    expectReplays(solution.plan, problem);
+    const replay::Report report = testing_support::replayInProblem(solution.plan, problem);
+    EXPECT_LE(report.maxArcAngleDeg, 30.0 + 1e-9);
+    EXPECT_GT(report.maxArcAngleDeg, 30.0 - 1e-6) << "the plan turns where the bend reaches the limit";
 }
 
 TEST(BoundedCurvature, OneTargetIsReachedStraight)

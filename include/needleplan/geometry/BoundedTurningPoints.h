@@ -4,6 +4,7 @@
 #include "needleplan/geometry/CsPath.h"
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 namespace needleplan
@@ -23,6 +24,15 @@ namespace needleplan
         target (docs/geometry.md): its sign is scanned every pi/16 and each change from + to -
         is solved by Boost's TOMS 748. */
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target);
+
+    /** \brief boundedTurningPoints() under limits on the next insertion: \e allowed says whether
+        a CS path keeps to them. Besides the points above, every point where the allowed paths
+        end while L still falls towards them, or begin while L grows away from them, so that the
+        least L over the allowed points of each piece is among the candidates (the local minima
+        of L over the set the limits leave). Those ends are found by scanning every pi/16 and
+        bisecting each change of \e allowed, and are the allowed side of the change. */
+    std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                                             const std::function<bool(const CsPath &)> &allowed);
 
     /** \brief dL/ds at parameter \e u of \e insertion (s = arc length along it), in closed form;
         NaN where the target is not reachable by a CS path from there. Exposed for tests. */
