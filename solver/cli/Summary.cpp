@@ -66,13 +66,16 @@ namespace needleplan
             }
             void row(const std::string &name, const std::string &ours, const std::string &theirs = "")
             {
-                out_ << "  " << std::left << std::setw(30) << name << std::setw(30) << ours;
+                // A longer name still keeps a space before its value.
+                out_ << "  " << std::left << std::setw(kNameWidth) << name
+                     << (name.size() < std::size_t(kNameWidth) ? "" : " ") << std::setw(30) << ours;
                 if (withReference_)
                     out_ << theirs;
                 out_ << "\n";
             }
 
         private:
+            static constexpr int kNameWidth = 30;
             std::ostream &out_;
             bool withReference_;
         };

@@ -1139,6 +1139,26 @@ namespace
         EXPECT_LT((rows.front().pose.p - vectorOf(plan.at("insertions").at(0).at("port"))).norm(), 1e-12);
     }
 
+    TEST(CliPlan, ALongStepNameKeepsASpaceBeforeItsValue)
+    {
+        // Bounded curvature, a 30-degree arc limit: an insertion of an arc and a straight piece,
+        // whose name is longer than the summary's name column.
+        const fs::path problem = writeProblem(R"({"needle": {"radius": 1.5, "steering": "bounded_curvature"},
+            "targets": [[0.44339233167785286, 0.31322836085829175, 0.8964051025934597],
+                        [0.40338696797005813, 0.5381012162199605, 1.7144446394025774],
+                        [0.7701542001194368, 0.5274640350609942, 1.5679511829130965]],
+            "ports": {"x": [0.5, 0.5], "y": [0, 0], "z": 0, "grid": [1, 1]}, "search": {"rotation_samples": 271},
+            "tissue": {"min": [0, 0, 0], "max": [1, 1, 2]}, "limits": {"max_arc_angle_deg": 30}})");
+        const SolvedFiles s = solve(problem, {});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        const std::size_t at = s.run.out.find("(arc, then straight)");
+        ASSERT_NE(at, std::string::npos) << s.run.out;
+        EXPECT_EQ(s.run.out.at(at + std::string("(arc, then straight)").size()), ' ') << s.run.out;
+        const replay::Report report =
+            replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
+        EXPECT_TRUE(report.ok) << report.summary();
+    }
+
     TEST(CliPath, Example1TipPathReplaysIndependently)
     {
         // Example 1's tree of arcs retracts past a spin, spins back and retracts on: the path
