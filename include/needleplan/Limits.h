@@ -70,6 +70,10 @@ namespace needleplan
         /** \brief Largest magnitude of any length or coordinate: keeps R^4 and |T - C|^4 of the
             turning-point quartic finite in a double (1e12^4 = 1e48, far below 1e308). */
         constexpr double kMaxMagnitude = 1e12;
+        /** \brief Largest coordinate of a target or a port, in R: a double there still resolves
+            the plans' tolerances (its spacing 2e-11 R, against the 1e-9 R a plan reaches a target
+            to); farther out a translated problem loses its plan to round-off. */
+        constexpr double kMaxOffsetInRadii = 1e5;
         /** \brief Smallest needle radius: keeps the tolerances relative to R (down to 1e-12 R)
             above the double's resolution near 1 (2e-16). */
         constexpr double kMinRadius = 1e-9;

@@ -215,6 +215,27 @@ namespace needleplan
             return indexed("targets", i) + " " + formatPoint(p.targets[i]);
         }
 
+        /** Fails unless every coordinate of \e point lies within limit::kMaxOffsetInRadii R of
+            the origin. */
+        void checkNearOrigin(const std::string &path, const Eigen::Vector3d &point, double radius)
+        {
+            const double offset = point.cwiseAbs().maxCoeff() / radius;
+            if (offset > limit::kMaxOffsetInRadii)
+                failField(path, "lies " + formatNumber(offset) + " R from the origin, more than the limit of " +
+                                    formatNumber(limit::kMaxOffsetInRadii) +
+                                    " R (a double there no longer resolves the 1e-9 R a plan is exact to): move "
+                                    "the problem nearer the origin");
+        }
+
+        /** checkNearOrigin() for the corners of the port rectangle. */
+        void checkPortOffsets(const Problem &p)
+        {
+            const PortGrid &g = p.ports;
+            for (double x : {g.xMin, g.xMax})
+                for (double y : {g.yMin, g.yMax})
+                    checkNearOrigin("ports", p.portFrame * Eigen::Vector3d(x, y, g.z), p.radius);
+        }
+
         /** What the errors call obstacle \e i of a kind: the reader's name, or "<kind>[i]". */
         std::string obstacleField(const std::vector<std::string> &names, const char *kind, std::size_t i)
         {
@@ -509,6 +530,8 @@ namespace needleplan
             failField("search.order_search", "'" + std::string(orderSearchName(*orderSearch)) + "' takes at most " +
                                                  std::to_string(maxTargetsFor(*orderSearch)) + " targets, not " +
                                                  std::to_string(targets.size()) + "; use \"beam\" or \"auto\"");
+        for (std::size_t i = 0; i < targets.size(); ++i)
+            checkNearOrigin(indexed("targets", i) + " " + formatPoint(targets[i]), targets[i], radius);
         const double coincident = limit::kCoincidenceTolerance * radius;
         for (std::size_t i = 0; i < targets.size(); ++i)
             for (std::size_t j = 0; j < i; ++j)
@@ -534,6 +557,7 @@ namespace needleplan
         checkPortFrame(p.portFrame);
         const bool placed = !isIdentityFrame(p.portFrame);
         const Eigen::Isometry3d toSolver = p.portFrame.inverse(Eigen::Isometry);
+        checkPortOffsets(p);
         checkSearch(p);
         if (p.tissue)
             checkBox("tissue", *p.tissue);

@@ -1,11 +1,13 @@
 // The paper's Table I, its Fig. 11 baselines, and the search's invariants on Example 1 and 2.
 #include "needleplan/plan/ProblemReader.h"
+#include "needleplan/plan/ProblemWriter.h"
 #include "needleplan/solver/ProblemSolver.h"
 #include "support/PlanChecks.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 using namespace needleplan;
 using testing_support::examplePath;
@@ -153,4 +155,68 @@ TEST(PaperExample2, SphereLeavesTheOptimumButCutsGapsIntoTheMap)
     }
     EXPECT_GT(gaps, 0);  // the paper's Fig. 13: ports whose every path hits the sphere
     EXPECT_GT(changed, gaps);
+}
+
+TEST(PaperExample1Translated, GivesTheSamePlanUpToTheOffsetLimitAndIsRefusedBeyond)
+{
+    // Example 1 moved away from the origin, up to limit::kMaxOffsetInRadii R: the same order and
+    // damage, and the plan replays in the moved problem's coordinates. Beyond the limit a double
+    // no longer resolves the 1e-9 R a plan is exact to, and the problem is refused.
+    Problem base = readProblemFile(examplePath("paper_example1.json"));
+    base.ports.nx = base.ports.ny = 9;
+    base.rotationSamples = 61;
+    const Solution near = solveProblem(base, 2);
+    ASSERT_TRUE(near.plan.feasible) << near.plan.reason;
+    const Eigen::Vector3d direction(1.0, -0.7, 0.4);
+    const auto moved = [&](double offsetInRadii) {
+        const Eigen::Vector3d shift = offsetInRadii * base.radius * direction;
+        Problem p = base;
+        for (Eigen::Vector3d &t : p.targets)
+            t += shift;
+        p.ports.xMin += shift.x();
+        p.ports.xMax += shift.x();
+        p.ports.yMin += shift.y();
+        p.ports.yMax += shift.y();
+        p.ports.z += shift.z();
+        p.tissue->min += shift;
+        p.tissue->max += shift;
+        p.reference.reset();
+        return p;
+    };
+    for (double offset : {1e2, 1e3, 1e4, 0.99e5})
+    {
+        const Problem far = parseProblem(problemToJson(moved(offset)), "moved", ".");
+        const Solution solution = solveProblem(far, 2);
+        ASSERT_TRUE(solution.plan.feasible) << "offset " << offset << ": " << solution.plan.reason;
+        EXPECT_EQ(solution.plan.order, near.plan.order) << "offset " << offset;
+        EXPECT_NEAR(solution.plan.tissueDamage, near.plan.tissueDamage, 1e-9 * near.plan.tissueDamage)
+            << "offset " << offset;
+        const replay::Report report = testing_support::replayInProblem(solution.plan, far);
+        EXPECT_TRUE(report.ok) << "offset " << offset << ": " << report.summary();
+        EXPECT_LE(report.maxTargetError, 1e-9 * far.radius) << "offset " << offset;
+    }
+    try
+    {
+        parseProblem(problemToJson(moved(1.01e5)), "moved", ".");
+        ADD_FAILURE() << "a problem beyond the offset limit was accepted";
+    }
+    catch (const ProblemError &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("field 'targets[0] ("), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("R from the origin, more than the limit of 100000 R"), std::string::npos)
+            << e.what();
+    }
+    Problem farPorts = base;
+    farPorts.ports.xMax = 2e5 * base.radius;
+    farPorts.reference.reset();
+    try
+    {
+        parseProblem(problemToJson(farPorts), "far ports", ".");
+        ADD_FAILURE() << "a port beyond the offset limit was accepted";
+    }
+    catch (const ProblemError &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("field 'ports': lies 200000 R from the origin"), std::string::npos)
+            << e.what();
+    }
 }

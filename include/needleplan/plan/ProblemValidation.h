@@ -40,7 +40,8 @@ namespace needleplan
         - the targets (validateTargets());
         - the port grid: finite ranges, not inverted, counts from 1 to limit::kMaxPorts that
           agree with their ranges (1 exactly for an empty range), at most limit::kMaxPorts ports;
-          a rigid, finite port frame (portFrame);
+          a rigid, finite port frame (portFrame); the rectangle's corners within
+          limit::kMaxOffsetInRadii R of the origin;
         - the search settings: each within its limit (Limits.h), intermediate depths below the
           skin, a collision tolerance (0: the default) from limit::kMinCollisionTolerance R to
           limit::kMaxCollisionTolerance R;
@@ -63,7 +64,8 @@ namespace needleplan
     /** \brief The checks on the targets alone, for callers that have no Problem (the OMPL
         planner, whose goal holds them): 1 to limit::kMaxTargets targets, at most as many as
         \e orderSearch takes (unset: automatic, which takes them all), finite coordinates within
-        limit::kMaxMagnitude, no two within limit::kCoincidenceTolerance * \e radius. Throws
+        limit::kMaxMagnitude and within limit::kMaxOffsetInRadii * \e radius of the origin, no
+        two within limit::kCoincidenceTolerance * \e radius. Throws
         ProblemError naming "targets", "targets[i][k]", "targets[i] (x, y, z)" or
         "search.order_search". validateProblem() calls it. */
     void validateTargets(const std::vector<Eigen::Vector3d> &targets, double radius,
