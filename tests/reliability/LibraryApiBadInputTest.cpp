@@ -637,7 +637,9 @@ TEST(LibraryApi, TheTargetChecksForThePlannerNameTheTargets)
     EXPECT_EQ(problemError([&] { validateTargets({{0.5, 0.5, 1.0}, {0.5, 0.5, 1.0 + 1e-10}}, 1.5); }),
               "field 'targets[1] (0.5, 0.5, 1.0000000001)': coincides with targets[0]");
     EXPECT_EQ(problemError([&] { validateTargets({{0.5, 0.5, 1.0}, {0.5, 0.5, 1.0 + 1e-6}}, 1.5); }), "no error");
-    EXPECT_EQ(problemError([&] { validateTargets({{0.5, 0.5, 1.0}, {0.5, 2e5, 1.0}}, 1.5); }),
+    EXPECT_EQ(problemError([&] {
+                  validateTargets({{0.5, 0.5, 1.0}, {0.5, 2e5, 1.0}}, 1.5);
+              }),
               "field 'targets[1] (0.5, 200000, 1)': lies 133333.333333 R from the origin, more than the limit of "
               "100000 R (a double there no longer resolves the 1e-9 R a plan is exact to): move the problem nearer "
               "the origin");
