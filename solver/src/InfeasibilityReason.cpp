@@ -1,5 +1,7 @@
 #include "InfeasibilityReason.h"
 
+#include "needleplan/geometry/Angles.h"
+#include "needleplan/geometry/CsPath.h"
 #include "needleplan/plan/ObstacleAt.h"
 #include "needleplan/validity/ProblemArcValidator.h"
 
@@ -80,6 +82,73 @@ namespace needleplan::detail
                                    : "the search finds plans, but none that meets " + names +
                                          (binding.size() > 1 ? " (each alone)." : ".");
         }
+
+        /** How a first insertion from a port fares towards a target, the limits aside, by the
+            search's rule for its first insertions (CandidateTree's roots). */
+        enum class FirstInsertion
+        {
+            Reaches,
+            InsideHornTorus,  // from a fixed heading: nearer than the circles of radius R tangent to it
+            OffTheTorus,      // constant curvature from a fixed heading: the target is not on an arc of it
+            Beyond2R,         // constant curvature: the chord is longer than 2R
+            Straight2RBelow,  // constant curvature: a vertical chord of exactly 2R (a half circle along the skin)
+            PastAHalfTurn     // from a fixed heading: the arc would turn half a circle or more
+        };
+
+        FirstInsertion firstInsertion(const Problem &problem, const SearchSettings &settings,
+                                      const Eigen::Vector3d &port, const Eigen::Vector3d &target)
+        {
+            const bool bounded = settings.steering == Steering::BoundedCurvature;
+            const double radius = problem.radius;
+            if (settings.entryHeading)
+            {
+                const Eigen::Vector3d &heading = *settings.entryHeading;
+                const CsPath path = shortestCsPath(TipFrame(port, heading, heading.unitOrthogonal()), target, radius);
+                if (!path.reachable)
+                    return FirstInsertion::InsideHornTorus;
+                if (!bounded && path.straight > limit::kTurningPointResidual * radius)
+                    return FirstInsertion::OffTheTorus;
+                return path.arc.angle < kPi ? FirstInsertion::Reaches : FirstInsertion::PastAHalfTurn;
+            }
+            if (bounded)
+                return FirstInsertion::Reaches;  // straight along the chord, into the tissue
+            // A chord of exactly 2R is spanned by half circles that leave the port across it:
+            // some enter the tissue unless the chord is vertical.
+            const Eigen::Vector3d chord = target - port;
+            const double span = chord.norm(), reach = 2.0 * radius;
+            if (span < reach || (span == reach && chord.head<2>().norm() > 0.0))
+                return FirstInsertion::Reaches;
+            return span == reach ? FirstInsertion::Straight2RBelow : FirstInsertion::Beyond2R;
+        }
+
+        /** Why no first insertion reaches any target from any port, when each answer of
+            firstInsertion() is in \e seen (a bit per FirstInsertion). */
+        std::string noFirstInsertionReason(const Problem &problem, unsigned seen)
+        {
+            const auto only = [seen](FirstInsertion a) { return seen == 1u << unsigned(a); };
+            if (only(FirstInsertion::InsideHornTorus))
+                return "at every port every target lies inside the horn torus about the template's heading (nearer "
+                       "than the circles of radius R tangent to it), so no insertion along that heading reaches one.";
+            if (only(FirstInsertion::OffTheTorus))
+                return "no target lies on an arc of radius R that leaves a port along the template's heading, so no "
+                       "first arc reaches one (bounded curvature, needle.steering \"bounded_curvature\", reaches "
+                       "the points beyond those arcs).";
+            const unsigned beyond = 1u << unsigned(FirstInsertion::Beyond2R);
+            const unsigned below = 1u << unsigned(FirstInsertion::Straight2RBelow);
+            if ((seen & ~(beyond | below)) == 0)
+            {
+                std::ostringstream out;
+                out << "every target is farther than 2R = " << 2.0 * problem.radius << " from every port"
+                    << ((seen & below) != 0 ? " or exactly 2R straight below it (where the only arcs, half circles, "
+                                              "leave the port along the skin)"
+                                            : "")
+                    << ", so no first arc of the needle reaches any of them.";
+                return out.str();
+            }
+            return "no insertion along the template's heading reaches a target from any port: each lies inside the "
+                   "horn torus about the heading, or off the arcs that leave along it, or more than half a turn "
+                   "away.";
+        }
     }  // namespace
 
     std::string infeasibilityReason(const Problem &problem, SearchSettings settings, SolveProgress &progress)
@@ -126,11 +195,14 @@ namespace needleplan::detail
         if (everyPortBlocked)
             return "every candidate port lies in an obstacle or outside the tissue (the first is in " + blocker +
                    "), so the needle cannot enter.";
-        // Later targets are reached from turning points, so only the first arc must span
-        // port to target directly.
+        // Later targets are reached from turning points, so only the first insertion must
+        // reach its target from a port directly.
+        unsigned seen = 0;
         for (const Eigen::Vector3d &target : problem.targets)
             for (std::size_t p = 0; p < problem.ports.size(); ++p)
-                if ((target - problem.ports.port(p)).norm() <= 2.0 * problem.radius)
+            {
+                const FirstInsertion first = firstInsertion(problem, settings, problem.ports.port(p), target);
+                if (first == FirstInsertion::Reaches)
                     return settings.orderSearch == OrderSearch::Beam
                                ? "the beam search (a heuristic: search.beam_width " +
                                      std::to_string(problem.beamWidth) +
@@ -138,10 +210,9 @@ namespace needleplan::detail
                                : "no port and target order admits the insertion pattern: for every first arc "
                                  "some target has no turning point, or every candidate path leaves the tissue "
                                  "or touches an obstacle.";
-        std::ostringstream out;
-        out << "every target is farther than 2R = " << 2.0 * problem.radius
-            << " from every port, so no first arc of the needle reaches any of them.";
-        return out.str();
+                seen |= 1u << unsigned(first);
+            }
+        return noFirstInsertionReason(problem, seen);
     }
 
     std::string noPatternReason(const SearchSettings &settings, const InsertionChain &best)
