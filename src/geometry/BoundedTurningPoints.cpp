@@ -135,7 +135,7 @@ namespace needleplan
                 params.end());
         }
 
-        /** Where a limit's verdict on the CS path from a channel point changes. */
+        /** What the limits say of the CS path from a channel point. */
         enum class Verdict
         {
             Unreachable,
@@ -143,40 +143,69 @@ namespace needleplan
             Refused
         };
 
-        Verdict verdictAt(const CsPath &insertion, double u, const Eigen::Vector3d &target,
-                          const std::function<bool(const CsPath &)> &allowed)
+        using Excess = std::function<double(const CsPath &)>;
+
+        /** The limits' excess on the CS path from parameter \e u (allowed where <= 0); NaN
+            where the target is not reachable from there. */
+        double excessAt(const CsPath &insertion, double u, const Eigen::Vector3d &target, const Excess &excess)
         {
             const CsPath path = shortestCsPath(insertion.frameAt(u), target, insertion.arc.radius);
-            if (!path.reachable)
-                return Verdict::Unreachable;
-            return allowed(path) ? Verdict::Allowed : Verdict::Refused;
+            return path.reachable ? excess(path) : std::numeric_limits<double>::quiet_NaN();
         }
 
-        /** The change of allowed(path) in [a, b] (allowed at one end alone), bisected to the
-            last double: its allowed end, and the verdict just past it. */
-        std::pair<double, Verdict> allowedEnd(const CsPath &insertion, double a, double b, bool allowedAtA,
-                                              const Eigen::Vector3d &target,
-                                              const std::function<bool(const CsPath &)> &allowed)
+        Verdict verdictOf(double excess)
         {
+            if (std::isnan(excess))
+                return Verdict::Unreachable;
+            return excess > 0.0 ? Verdict::Refused : Verdict::Allowed;
+        }
+
+        /** The change of verdict in [a, b] (allowed at one end alone): its allowed end, to
+            kSameParam, and the verdict just past it. Bisected while the other side is out of
+            reach, then solved on the excess (continuous where reachable) by TOMS 748. */
+        std::pair<double, Verdict> allowedEnd(const CsPath &insertion, double a, double b, bool allowedAtA,
+                                              const Eigen::Vector3d &target, const Excess &excess)
+        {
+            const auto at = [&](double u) { return excessAt(insertion, u, target, excess); };
             double in = allowedAtA ? a : b, out = allowedAtA ? b : a;
-            Verdict past = verdictAt(insertion, out, target, allowed);
-            for (;;)
+            double outExcess = at(out);
+            while (verdictOf(outExcess) == Verdict::Unreachable)
             {
                 const double middle = 0.5 * (in + out);
-                if (middle == in || middle == out)
-                    return {in, past};
-                const Verdict verdict = verdictAt(insertion, middle, target, allowed);
-                if (verdict == Verdict::Allowed)
+                if (!(std::abs(out - in) > kSameParam) || middle == in || middle == out)
+                    return {in, Verdict::Unreachable};
+                const double e = at(middle);
+                if (verdictOf(e) == Verdict::Allowed)
                     in = middle;
                 else
-                    std::tie(out, past) = std::make_pair(middle, verdict);
+                    std::tie(out, outExcess) = std::make_pair(middle, e);
             }
+            const double inExcess = at(in);
+            if (!(std::abs(out - in) > kSameParam) || inExcess == 0.0)
+                return {in, Verdict::Refused};
+            // Out of reach counts as refused inside the bracket: its ends are reachable.
+            const auto f = [&](double u) {
+                const double e = at(u);
+                return std::isnan(e) ? 1.0 : e;
+            };
+            boost::uintmax_t iterations = 40;
+            const double lo = std::min(in, out), hi = std::max(in, out);
+            const auto [left, right] = boost::math::tools::toms748_solve(
+                f, lo, hi, in < out ? inExcess : outExcess, in < out ? outExcess : inExcess,
+                [](double x, double y) { return std::abs(y - x) <= kSameParam; }, iterations);
+            // The bracket's allowed end (the start of the search if round-off refuses both).
+            const double near = in < out ? left : right, far = in < out ? right : left;
+            if (verdictOf(at(near)) == Verdict::Allowed)
+                return {near, Verdict::Refused};
+            if (verdictOf(at(far)) == Verdict::Allowed)
+                return {far, Verdict::Refused};
+            return {in, Verdict::Refused};
         }
 
         /** The ends of the allowed stretches of [0, upTo] where a limit, not the torus, ends
             them and L falls towards it. The scan's points: every kScanStep and \e candidates. */
-        void limitEnds(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
-                       const std::function<bool(const CsPath &)> &allowed, std::vector<double> &out)
+        void limitEnds(const CsPath &insertion, double upTo, const Eigen::Vector3d &target, const Excess &excess,
+                       std::vector<double> &out)
         {
             if (!(upTo > kSameParam))
                 return;
@@ -185,13 +214,16 @@ namespace needleplan
             for (unsigned i = 0; i <= n; ++i)
                 points.push_back(i == n ? upTo : upTo * double(i) / double(n));
             std::sort(points.begin(), points.end());
-            bool previous = verdictAt(insertion, points.front(), target, allowed) == Verdict::Allowed;
+            const auto allowedAt = [&](double u) {
+                return verdictOf(excessAt(insertion, u, target, excess)) == Verdict::Allowed;
+            };
+            bool previous = allowedAt(points.front());
             for (std::size_t i = 1; i < points.size(); ++i)
             {
-                const bool now = verdictAt(insertion, points[i], target, allowed) == Verdict::Allowed;
+                const bool now = allowedAt(points[i]);
                 if (now != previous)
                 {
-                    const auto [end, past] = allowedEnd(insertion, points[i - 1], points[i], previous, target, allowed);
+                    const auto [end, past] = allowedEnd(insertion, points[i - 1], points[i], previous, target, excess);
                     const double slope = boundedTurningSlope(insertion, end, target);
                     // A minimum over the allowed points: L falls up to the end of the stretch.
                     if (past == Verdict::Refused && (previous ? slope < 0.0 : slope > 0.0))
@@ -225,11 +257,17 @@ namespace needleplan
     }
 
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
-                                             const std::function<bool(const CsPath &)> &allowed)
+                                             const std::function<double(const CsPath &)> &excess)
     {
         std::vector<double> params = boundedTurningPoints(insertion, upTo, target);
+        // Where the limits allow every candidate they allow each piece's least L, which is one.
+        const auto refused = [&](double u) {
+            return verdictOf(excessAt(insertion, u, target, excess)) == Verdict::Refused;
+        };
+        if (std::none_of(params.begin(), params.end(), refused))
+            return params;
         const std::size_t unlimited = params.size();
-        limitEnds(insertion, std::min(upTo, insertion.endParam()), target, allowed, params);
+        limitEnds(insertion, std::min(upTo, insertion.endParam()), target, excess, params);
         if (params.size() > unlimited)
             sortOnce(params);
         return params;

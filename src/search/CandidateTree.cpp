@@ -26,12 +26,23 @@ namespace needleplan::detail
             return first.e2.z() > 0.0;
         }
 
+        /** How far \e arc breaks the limits on any single arc: the larger of its angle less the
+            limit and its deepest z less the limit (-inf without them). Each difference has the
+            sign of its comparison, exactly, so the arc keeps to them where this is <= 0. */
+        double arcLimitExcess(const Arc &arc, const SearchLimits &limits)
+        {
+            double excess = -std::numeric_limits<double>::infinity();
+            if (limits.maxArcAngle)
+                excess = std::max(excess, arc.angle - *limits.maxArcAngle);
+            if (limits.maxZ)
+                excess = std::max(excess, arc.rangeAlong(Eigen::Vector3d::UnitZ()).second - *limits.maxZ);
+            return excess;
+        }
+
         /** True if \e arc keeps to the limits on any single arc. */
         bool withinArcLimits(const Arc &arc, const SearchLimits &limits)
         {
-            if (limits.maxArcAngle && arc.angle > *limits.maxArcAngle)
-                return false;
-            return !limits.maxZ || arc.rangeAlong(Eigen::Vector3d::UnitZ()).second <= *limits.maxZ;
+            return !(arcLimitExcess(arc, limits) > 0.0);
         }
 
         /** The paper's pattern allows later arcs a forward angle in (0, pi). */
@@ -404,12 +415,18 @@ namespace needleplan::detail
 
     bool ChainGrowth::withinInsertionLimits(const Arc &arc, double straight) const
     {
+        return !(insertionLimitExcess(arc, straight) > 0.0);
+    }
+
+    double ChainGrowth::insertionLimitExcess(const Arc &arc, double straight) const
+    {
         const SearchLimits &limits = settings_.limits;
-        if (!withinArcLimits(arc, limits))
-            return false;
+        const double excess = arcLimitExcess(arc, limits);
+        if (!limits.maxZ)
+            return excess;
         // A straight piece turns nothing; its deepest point is one of its ends.
         const double endZ = arc.end().z() + straight * arc.headingAt(arc.angle).z();
-        return !limits.maxZ || endZ <= *limits.maxZ;
+        return std::max(excess, endZ - *limits.maxZ);
     }
 
     void ChainGrowth::addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,
@@ -481,7 +498,7 @@ namespace needleplan::detail
         if (!limits.maxArcAngle && !limits.maxZ)
             return boundedTurningPoints(channel, upTo, target);
         return boundedTurningPoints(channel, upTo, target, [this](const CsPath &path) {
-            return withinInsertionLimits(path.arc, path.straight);
+            return insertionLimitExcess(path.arc, path.straight);
         });
     }
 

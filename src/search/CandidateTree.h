@@ -309,6 +309,10 @@ namespace needleplan::detail
                                                       const Eigen::Vector3d &target) const;
         /** True if an insertion (arc, then \e straight) keeps to the limits on any one insertion. */
         bool withinInsertionLimits(const Arc &arc, double straight) const;
+        /** How far that insertion breaks those limits: the largest of its arc angle less the
+            limit and its deepest z less the limit; it keeps to them where this is <= 0 (-inf
+            without limits). */
+        double insertionLimitExcess(const Arc &arc, double straight) const;
         /** The validator's answer on a node's arc and straight piece. */
         bool isInsertionValid(const CandidateTree::Node &node) const;
         /** A turn an intermediate turn may take towards a target: isUsableAim() and a forward angle. */

@@ -135,8 +135,9 @@ TEST(BoundedCurvature, TurningPointsHoldTheMinimumOfADenseScan)
 TEST(BoundedCurvature, TurningPointsUnderLimitsHoldTheEndsOfTheAllowedStretches)
 {
     // Under a limit on the next insertion's arc angle, or on its depth, the least L over a
-    // stretch of allowed points may lie where a refusal ends it, which is no minimum of L: a
-    // dense scan's every such stretch end has a candidate there, as short and itself allowed.
+    // stretch of allowed points may lie where a refusal ends it, which is no minimum of L: where
+    // the limits refuse a candidate, a dense scan's every such stretch end has a candidate
+    // there, as short and itself allowed.
     std::mt19937_64 rng(20261225);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     constexpr int kSamples = 4000;
@@ -155,15 +156,28 @@ TEST(BoundedCurvature, TurningPointsUnderLimitsHoldTheEndsOfTheAllowedStretches)
         const double maxSweep = kPi * (0.05 + 0.9 * unit(rng));
         const double maxZ = target.z() + radius * unit(rng);
         const bool byDepth = trial % 2 == 1;
-        const auto allowed = [&](const CsPath &path) {
+        // How far a path breaks the limit: it keeps to it where this is <= 0.
+        const auto excess = [&](const CsPath &path) {
             if (!byDepth)
-                return path.arc.angle <= maxSweep;
+                return path.arc.angle - maxSweep;
             const double endZ = path.arc.end().z() + path.straight * path.arc.headingAt(path.arc.angle).z();
-            return path.arc.rangeAlong(Eigen::Vector3d::UnitZ()).second <= maxZ && endZ <= maxZ;
+            return std::max(path.arc.rangeAlong(Eigen::Vector3d::UnitZ()).second, endZ) - maxZ;
         };
+        const auto allowed = [&](const CsPath &path) { return !(excess(path) > 0.0); };
         const double upTo = insertion.endParam();
-        const std::vector<double> candidates = boundedTurningPoints(insertion, upTo, target, allowed);
-        newCandidates += int(candidates.size() - boundedTurningPoints(insertion, upTo, target).size());
+        const std::vector<double> candidates = boundedTurningPoints(insertion, upTo, target, excess);
+        const std::vector<double> unlimited = boundedTurningPoints(insertion, upTo, target);
+        // Where the limits allow every candidate, the least L of each piece is one: nothing is added.
+        const bool refusesOne = std::any_of(unlimited.begin(), unlimited.end(), [&](double u) {
+            const CsPath path = shortestCsPath(insertion.frameAt(u), target, radius);
+            return path.reachable && !allowed(path);
+        });
+        if (!refusesOne)
+        {
+            EXPECT_EQ(candidates, unlimited) << "trial " << trial;
+            continue;
+        }
+        newCandidates += int(candidates.size() - unlimited.size());
         std::vector<CsPath> paths;
         for (int i = 0; i <= kSamples; ++i)
             paths.push_back(shortestCsPath(insertion.frameAt(upTo * double(i) / kSamples), target, radius));

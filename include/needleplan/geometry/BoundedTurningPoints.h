@@ -25,14 +25,16 @@ namespace needleplan
         is solved by Boost's TOMS 748. */
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target);
 
-    /** \brief boundedTurningPoints() under limits on the next insertion: \e allowed says whether
-        a CS path keeps to them. Besides the points above, every point where the allowed paths
-        end while L still falls towards them, or begin while L grows away from them, so that the
-        least L over the allowed points of each piece is among the candidates (the local minima
-        of L over the set the limits leave). Those ends are found by scanning every pi/16 and
-        bisecting each change of \e allowed, and are the allowed side of the change. */
+    /** \brief boundedTurningPoints() under limits on the next insertion: \e excess measures how
+        far a CS path breaks them (the path keeps to them where it is <= 0; continuous along the
+        channel). Where the limits refuse one of the points above, also every point where the
+        allowed paths end while L still falls towards the refused ones, or begin while L grows
+        away from them, so that the least L over the allowed points of each piece is among the
+        candidates (the local minima of L over the set the limits leave). Those ends are found by
+        scanning every pi/16 and at the points above, and solving each change on the excess by
+        Boost's TOMS 748 to 1e-12; each is on the allowed side of the change. */
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
-                                             const std::function<bool(const CsPath &)> &allowed);
+                                             const std::function<double(const CsPath &)> &excess);
 
     /** \brief dL/ds at parameter \e u of \e insertion (s = arc length along it), in closed form;
         NaN where the target is not reachable by a CS path from there. Exposed for tests. */
