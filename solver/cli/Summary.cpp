@@ -66,16 +66,22 @@ namespace needleplan
             }
             void row(const std::string &name, const std::string &ours, const std::string &theirs = "")
             {
-                // A longer name still keeps a space before its value.
-                out_ << "  " << std::left << std::setw(kNameWidth) << name
-                     << (name.size() < std::size_t(kNameWidth) ? "" : " ") << std::setw(30) << ours;
+                out_ << "  ";
+                column(name);
+                column(ours);
                 if (withReference_)
                     out_ << theirs;
                 out_ << "\n";
             }
 
         private:
-            static constexpr int kNameWidth = 30;
+            /** \e text in a column of kWidth; a longer text still keeps a space after it. */
+            void column(const std::string &text)
+            {
+                out_ << std::left << std::setw(kWidth) << text << (text.size() < std::size_t(kWidth) ? "" : " ");
+            }
+
+            static constexpr int kWidth = 30;
             std::ostream &out_;
             bool withReference_;
         };

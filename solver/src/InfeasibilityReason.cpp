@@ -84,12 +84,12 @@ namespace needleplan::detail
         }
 
         /** How a first insertion from a port fares towards a target, the limits aside, by the
-            search's rule for its first insertions (CandidateTree's roots). */
+            search's rule for its first insertions (CandidateTree's roots). A template's heading
+            comes with bounded curvature only (validateProblem). */
         enum class FirstInsertion
         {
             Reaches,
             InsideHornTorus,  // from a fixed heading: nearer than the circles of radius R tangent to it
-            OffTheTorus,      // constant curvature from a fixed heading: the target is not on an arc of it
             Beyond2R,         // constant curvature: the chord is longer than 2R
             Straight2RBelow,  // constant curvature: a vertical chord of exactly 2R (a half circle along the skin)
             PastAHalfTurn     // from a fixed heading: the arc would turn half a circle or more
@@ -98,7 +98,6 @@ namespace needleplan::detail
         FirstInsertion firstInsertion(const Problem &problem, const SearchSettings &settings,
                                       const Eigen::Vector3d &port, const Eigen::Vector3d &target)
         {
-            const bool bounded = settings.steering == Steering::BoundedCurvature;
             const double radius = problem.radius;
             if (settings.entryHeading)
             {
@@ -106,12 +105,12 @@ namespace needleplan::detail
                 const CsPath path = shortestCsPath(TipFrame(port, heading, heading.unitOrthogonal()), target, radius);
                 if (!path.reachable)
                     return FirstInsertion::InsideHornTorus;
-                if (!bounded && path.straight > limit::kTurningPointResidual * radius)
-                    return FirstInsertion::OffTheTorus;
                 return path.arc.angle < kPi ? FirstInsertion::Reaches : FirstInsertion::PastAHalfTurn;
             }
-            if (bounded)
-                return FirstInsertion::Reaches;  // straight along the chord, into the tissue
+            // Bounded curvature goes straight along the chord; with intermediate turns a first
+            // arc aimed at a waypoint may end anywhere.
+            if (settings.steering == Steering::BoundedCurvature || settings.maxIntermediateTurns > 0)
+                return FirstInsertion::Reaches;
             // A chord of exactly 2R is spanned by half circles that leave the port across it:
             // some enter the tissue unless the chord is vertical.
             const Eigen::Vector3d chord = target - port;
@@ -129,10 +128,6 @@ namespace needleplan::detail
             if (only(FirstInsertion::InsideHornTorus))
                 return "at every port every target lies inside the horn torus about the template's heading (nearer "
                        "than the circles of radius R tangent to it), so no insertion along that heading reaches one.";
-            if (only(FirstInsertion::OffTheTorus))
-                return "no target lies on an arc of radius R that leaves a port along the template's heading, so no "
-                       "first arc reaches one (bounded curvature, needle.steering \"bounded_curvature\", reaches "
-                       "the points beyond those arcs).";
             const unsigned beyond = 1u << unsigned(FirstInsertion::Beyond2R);
             const unsigned below = 1u << unsigned(FirstInsertion::Straight2RBelow);
             if ((seen & ~(beyond | below)) == 0)
@@ -146,8 +141,7 @@ namespace needleplan::detail
                 return out.str();
             }
             return "no insertion along the template's heading reaches a target from any port: each lies inside the "
-                   "horn torus about the heading, or off the arcs that leave along it, or more than half a turn "
-                   "away.";
+                   "horn torus about the heading, or more than half a turn away.";
         }
     }  // namespace
 

@@ -825,9 +825,7 @@ namespace
                                .set("obstacles", R"([{"type": "box", "min": [-1, -1, 0.5], "max": [2, 2, 0.6]}])"),
                            "touches an obstacle"},
             InfeasibleCase{"TargetsBeyondTwoRadii",
-                           valid()
-                               .set("needle", R"({"radius": 0.1})")
-                               .set("targets", R"([[0.5, 0.5, 5.0]])"),
+                           valid().set("needle", R"({"radius": 0.1})").set("targets", R"([[0.5, 0.5, 5.0]])"),
                            "farther than 2R"},
             InfeasibleCase{"ATargetExactlyTwoRadiiStraightBelowThePort",
                            valid()
@@ -849,7 +847,23 @@ namespace
                                    "spacing": [0.1, 0.1], "grid": [3, 1], "direction": "normal"})")
                                .set("targets", R"([[5.0, 0.5, 0.5]])")
                                .set("tissue", R"({"min": [-1, -1, 0], "max": [6, 2, 1]})"),
-                           "leaves the tissue"}),
+                           "leaves the tissue"},
+            // A free heading: bounded curvature reaches a target 5R deep straight; a wall blocks it.
+            InfeasibleCase{"AFarTargetBehindAWallWithAFreeBoundedHeadingIsBlockedNotOutOfReach",
+                           valid()
+                               .set("needle", R"({"radius": 0.3, "steering": "bounded_curvature"})")
+                               .set("targets", R"([[0.5, 0.5, 1.5]])")
+                               .set("obstacles", R"([{"type": "box", "min": [-5, -5, 0.5], "max": [6, 6, 0.6]}])"),
+                           "touches an obstacle"},
+            // With intermediate turns a first arc aimed at a waypoint reaches beyond 2R.
+            InfeasibleCase{"AFarTargetBehindASphereWithIntermediateTurnsIsBlockedNotOutOfReach",
+                           valid()
+                               .set("needle", R"({"radius": 1.0})")
+                               .set("targets", R"([[0.5, 0.5, 2.6]])")
+                               .set("ports", R"({"x": [0.4, 0.6], "y": [0.4, 0.6], "z": 0.0, "grid": [3, 3]})")
+                               .set("obstacles", R"([{"type": "sphere", "center": [0.5, 0.5, 2.0], "radius": 0.45}])")
+                               .set("search", R"({"rotation_samples": 91, "intermediate_turns": 1})"),
+                           "touches an obstacle"}),
         [](const ::testing::TestParamInfo<InfeasibleCase> &info) { return info.param.name; });
 
     // ---------------------------------------------------------------------------------------
@@ -1178,6 +1192,22 @@ namespace
         const replay::Report report =
             replay::replayPlanFile(s.plan.string(), replay::worldFromProblemFile(problem.string()));
         EXPECT_TRUE(report.ok) << report.summary();
+    }
+
+    TEST(CliPlan, ALongValueKeepsASpaceBeforeThePublishedOne)
+    {
+        // Example 1 moved far from the origin, beside the paper's figures: its port's coordinates
+        // fill the value column.
+        const fs::path problem = writeProblem(R"({"needle": {"radius": 1.5},
+            "targets": [[15000.3, -10499.35, 6001.5], [15000.4, -10499.7, 6001.4], [15000.1, -10499.5, 6001.6]],
+            "ports": {"x": [15000.0, 15001.0], "y": [-10500.0, -10499.0], "z": 6000.0, "grid": [3, 3]},
+            "search": {"rotation_samples": 31}, "reference": {"port": [0.55, 0.45]}})");
+        const SolvedFiles s = solve(problem, {});
+        ASSERT_EQ(s.run.exitCode, 0) << describe(s.run);
+        const std::size_t row = s.run.out.find("optimal port");
+        ASSERT_NE(row, std::string::npos) << s.run.out;
+        const std::string line = s.run.out.substr(row, s.run.out.find('\n', row) - row);
+        EXPECT_NE(line.find(") (0.5500, 0.4500)"), std::string::npos) << line;
     }
 
     TEST(CliPath, Example1TipPathReplaysIndependently)
