@@ -223,8 +223,8 @@ namespace needleplan
             if (offset > limit::kMaxOffsetInRadii)
                 failField(path, "lies " + formatNumber(offset) + " R from the origin, more than the limit of " +
                                     formatNumber(limit::kMaxOffsetInRadii) +
-                                    " R (a double there no longer resolves the 1e-9 R a plan is exact to): move "
-                                    "the problem nearer the origin");
+                                    " R, beyond which a double's round-off is no longer well below the 1e-9 R a "
+                                    "plan is exact to");
         }
 
         /** checkNearOrigin() for the corners of the port rectangle. */

@@ -641,8 +641,7 @@ TEST(LibraryApi, TheTargetChecksForThePlannerNameTheTargets)
                   validateTargets({{0.5, 0.5, 1.0}, {0.5, 2e5, 1.0}}, 1.5);
               }),
               "field 'targets[1] (0.5, 200000, 1)': lies 133333.333333 R from the origin, more than the limit of "
-              "100000 R (a double there no longer resolves the 1e-9 R a plan is exact to): move the problem nearer "
-              "the origin");
+              "100000 R, beyond which a double's round-off is no longer well below the 1e-9 R a plan is exact to");
     EXPECT_EQ(problemError([&] { validateTargets({{0.5, 0.5, 1.0}, {0.5, 1.5e5, 1.0}}, 1.5); }), "no error");
 }
 

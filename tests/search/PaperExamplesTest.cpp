@@ -160,8 +160,8 @@ TEST(PaperExample2, SphereLeavesTheOptimumButCutsGapsIntoTheMap)
 TEST(PaperExample1Translated, GivesTheSamePlanUpToTheOffsetLimitAndIsRefusedBeyond)
 {
     // Example 1 moved away from the origin, up to limit::kMaxOffsetInRadii R: the same order and
-    // damage, and the plan replays in the moved problem's coordinates. Beyond the limit a double
-    // no longer resolves the 1e-9 R a plan is exact to, and the problem is refused.
+    // damage, and the plan replays in the moved problem's coordinates. Beyond the limit (plans
+    // fail to round-off from about 1e6 R) the problem is refused.
     Problem base = readProblemFile(examplePath("paper_example1.json"));
     base.ports.nx = base.ports.ny = 9;
     base.rotationSamples = 61;
