@@ -18,6 +18,8 @@ namespace needleplan
     {
         /** The scan step of the slope's sign on an arc, radians. */
         constexpr double kScanStep = kPi / 16.0;
+        /** The most steps a straight piece's limit scan takes (each kScanStep R long, or longer). */
+        constexpr double kMostStraightScanSteps = 64.0;
         /** Candidates closer than this (radians) are one. */
         constexpr double kSameParam = 1e-12;
 
@@ -210,9 +212,18 @@ namespace needleplan
             if (!(upTo > kSameParam))
                 return;
             std::vector<double> points(out);
-            const unsigned n = unsigned(std::max(2.0, std::ceil(upTo / kScanStep)));
-            for (unsigned i = 0; i <= n; ++i)
-                points.push_back(i == n ? upTo : upTo * double(i) / double(n));
+            // Every kScanStep along the arc, and as often along the straight piece, up to
+            // kMostStraightScanSteps: a long one is scanned in as many steps.
+            const double arcEnd = std::min(upTo, insertion.arc.angle);
+            const auto addSteps = [&points](double from, double to, double most) {
+                const unsigned n = unsigned(std::clamp(std::ceil((to - from) / kScanStep), 2.0, most));
+                for (unsigned i = 0; i <= n; ++i)
+                    points.push_back(i == n ? to : from + (to - from) * double(i) / double(n));
+            };
+            if (arcEnd > 0.0)
+                addSteps(0.0, arcEnd, std::numeric_limits<double>::infinity());
+            if (upTo > arcEnd)
+                addSteps(arcEnd, upTo, kMostStraightScanSteps);
             std::sort(points.begin(), points.end());
             const auto allowedAt = [&](double u) {
                 return verdictOf(excessAt(insertion, u, target, excess)) == Verdict::Allowed;
@@ -256,8 +267,8 @@ namespace needleplan
         return params;
     }
 
-    std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
-                                             const std::function<double(const CsPath &)> &excess)
+    std::vector<double> boundedTurningPointsUnder(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                                                  const std::function<double(const CsPath &)> &excess)
     {
         std::vector<double> params = boundedTurningPoints(insertion, upTo, target);
         // Where the limits allow every candidate they allow each piece's least L, which is one.

@@ -26,23 +26,30 @@ namespace needleplan::detail
             return first.e2.z() > 0.0;
         }
 
+        /** The larger of \e a and \e b; NaN if either is. */
+        double largerOrNan(double a, double b)
+        {
+            return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : std::max(a, b);
+        }
+
         /** How far \e arc breaks the limits on any single arc: the larger of its angle less the
-            limit and its deepest z less the limit (-inf without them). Each difference has the
-            sign of its comparison, exactly, so the arc keeps to them where this is <= 0. */
+            limit and its deepest z less the limit (-inf without them, NaN where either is). Each
+            difference has the sign of its comparison, exactly, so the arc keeps to them where
+            this is <= 0. */
         double arcLimitExcess(const Arc &arc, const SearchLimits &limits)
         {
             double excess = -std::numeric_limits<double>::infinity();
             if (limits.maxArcAngle)
-                excess = std::max(excess, arc.angle - *limits.maxArcAngle);
+                excess = largerOrNan(excess, arc.angle - *limits.maxArcAngle);
             if (limits.maxZ)
-                excess = std::max(excess, arc.rangeAlong(Eigen::Vector3d::UnitZ()).second - *limits.maxZ);
+                excess = largerOrNan(excess, arc.rangeAlong(Eigen::Vector3d::UnitZ()).second - *limits.maxZ);
             return excess;
         }
 
         /** True if \e arc keeps to the limits on any single arc. */
         bool withinArcLimits(const Arc &arc, const SearchLimits &limits)
         {
-            return !(arcLimitExcess(arc, limits) > 0.0);
+            return arcLimitExcess(arc, limits) <= 0.0;
         }
 
         /** The paper's pattern allows later arcs a forward angle in (0, pi). */
@@ -415,7 +422,7 @@ namespace needleplan::detail
 
     bool ChainGrowth::withinInsertionLimits(const Arc &arc, double straight) const
     {
-        return !(insertionLimitExcess(arc, straight) > 0.0);
+        return insertionLimitExcess(arc, straight) <= 0.0;
     }
 
     double ChainGrowth::insertionLimitExcess(const Arc &arc, double straight) const
@@ -426,7 +433,7 @@ namespace needleplan::detail
             return excess;
         // A straight piece turns nothing; its deepest point is one of its ends.
         const double endZ = arc.end().z() + straight * arc.headingAt(arc.angle).z();
-        return std::max(excess, endZ - *limits.maxZ);
+        return largerOrNan(excess, endZ - *limits.maxZ);
     }
 
     void ChainGrowth::addBoundedChildren(CandidateTree &tree, int node, int target, std::vector<int> &added,

@@ -311,7 +311,7 @@ namespace needleplan::detail
         bool withinInsertionLimits(const Arc &arc, double straight) const;
         /** How far that insertion breaks those limits: the largest of its arc angle less the
             limit and its deepest z less the limit; it keeps to them where this is <= 0 (-inf
-            without limits). */
+            without limits, NaN where a part is). */
         double insertionLimitExcess(const Arc &arc, double straight) const;
         /** The validator's answer on a node's arc and straight piece. */
         bool isInsertionValid(const CandidateTree::Node &node) const;

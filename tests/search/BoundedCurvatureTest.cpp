@@ -321,12 +321,20 @@ TEST(BoundedCurvature, AnArcAngleLimitIsMetWhereTheAllowedTurnsEnd)
     problem.rotationSamples = 271;
     problem.tissue = AlignedBox{Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(1.0, 1.0, 2.0)};
     problem.limits.maxArcAngleDeg = 30.0;
-    problem = parseProblem(problemToJson(problem), "arc limit", ".");
-    const Solution solution = solveProblem(problem, 1);
-    expectReplays(solution.plan, problem);
-    const replay::Report report = testing_support::replayInProblem(solution.plan, problem);
+    const Problem limited = parseProblem(problemToJson(problem), "arc limit", ".");
+    const Solution solution = solveProblem(limited, 1);
+    expectReplays(solution.plan, limited);
+    const replay::Report report = testing_support::replayInProblem(solution.plan, limited);
     EXPECT_LE(report.maxArcAngleDeg, 30.0 + 1e-9);
     EXPECT_GT(report.maxArcAngleDeg, 30.0 - 1e-6) << "the plan turns where the bend reaches the limit";
+    // A depth limit as well, on 3 x 3 ports: the search's own excess of both limits, replayed.
+    problem.ports = PortGrid{0.3, 0.7, 0.0, 0.4, 0.0, 3, 3};
+    problem.limits.maxArcAngleDeg = 40.0;
+    problem.limits.maxDepth = 1.8;
+    const Problem both = parseProblem(problemToJson(problem), "arc and depth limits", ".");
+    const Solution bothSolution = solveProblem(both, 2);
+    expectReplays(bothSolution.plan, both);
+    EXPECT_LE(testing_support::replayInProblem(bothSolution.plan, both).maxArcAngleDeg, 40.0 + 1e-9);
 }
 
 TEST(BoundedCurvature, OneTargetIsReachedStraight)

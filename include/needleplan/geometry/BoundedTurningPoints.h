@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <type_traits>
 #include <vector>
 
 namespace needleplan
@@ -33,8 +34,23 @@ namespace needleplan
         candidates (the local minima of L over the set the limits leave). Those ends are found by
         scanning every pi/16 and at the points above, and solving each change on the excess by
         Boost's TOMS 748 to 1e-12; each is on the allowed side of the change. */
+    template <typename Excess>
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
-                                             const std::function<double(const CsPath &)> &excess);
+                                             const Excess &excess);
+
+    /** \brief boundedTurningPoints() under limits, for an \e excess of any callable type. */
+    std::vector<double> boundedTurningPointsUnder(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                                                  const std::function<double(const CsPath &)> &excess);
+
+    template <typename Excess>
+    std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
+                                             const Excess &excess)
+    {
+        // A predicate (true: allowed) would be taken for an excess of 1 (refused) without this.
+        static_assert(std::is_same_v<std::invoke_result_t<const Excess &, const CsPath &>, double>,
+                      "excess returns how far a path breaks the limits (a double, <= 0 where it keeps to them)");
+        return boundedTurningPointsUnder(insertion, upTo, target, excess);
+    }
 
     /** \brief dL/ds at parameter \e u of \e insertion (s = arc length along it), in closed form;
         NaN where the target is not reachable by a CS path from there. Exposed for tests. */
