@@ -358,6 +358,15 @@ namespace
         return {};
     }
 
+    /** A bounded-curvature needle through a row of three template holes, R = 1.5. */
+    ProblemText boundedThroughATemplate()
+    {
+        return valid()
+            .set("needle", R"({"radius": 1.5, "steering": "bounded_curvature"})")
+            .set("ports", R"({"origin": [0.5, 0.5, 0], "u": [1, 0, 0], "v": [0, 1, 0], "spacing": [0.1, 0.1],
+                "grid": [3, 1], "direction": "normal"})");
+    }
+
     ProblemText with(const std::string &key, const std::string &rawValue)
     {
         return valid().set(key, rawValue);
@@ -833,18 +842,11 @@ namespace
                                .set("targets", R"([[0.5, 0.5, 3.0]])"),
                            "or exactly 2R straight below it"},
             InfeasibleCase{"ATargetInsideTheHornTorusOfATemplatesHeading",
-                           valid()
-                               .set("needle", R"({"radius": 1.5, "steering": "bounded_curvature"})")
-                               .set("ports", R"({"origin": [0.5, 0.5, 0], "u": [1, 0, 0], "v": [0, 1, 0],
-                                   "spacing": [0.1, 0.1], "grid": [3, 1], "direction": "normal"})")
-                               .set("targets", R"([[0.8, 0.5, 0.1]])"),
+                           boundedThroughATemplate().set("targets", R"([[0.8, 0.5, 0.1]])"),
                            "inside the horn torus about the template's heading"},
             // Bounded curvature reaches beyond 2R: here every path from the heading leaves the tissue.
             InfeasibleCase{"AFarTargetBeyondABoundedNeedlesTissueIsNotCalledOutOfReach",
-                           valid()
-                               .set("needle", R"({"radius": 1.5, "steering": "bounded_curvature"})")
-                               .set("ports", R"({"origin": [0.5, 0.5, 0], "u": [1, 0, 0], "v": [0, 1, 0],
-                                   "spacing": [0.1, 0.1], "grid": [3, 1], "direction": "normal"})")
+                           boundedThroughATemplate()
                                .set("targets", R"([[5.0, 0.5, 0.5]])")
                                .set("tissue", R"({"min": [-1, -1, 0], "max": [6, 2, 1]})"),
                            "leaves the tissue"},

@@ -64,6 +64,29 @@ namespace
         return v.normalized();
     }
 
+    /** A random channel insertion (an arc of radius R from the origin, then a straight piece;
+        every fifth without the arc, every third without the straight piece) and a target near it. */
+    struct RandomChannel
+    {
+        double radius;
+        CsPath insertion;
+        Eigen::Vector3d target;
+    };
+
+    RandomChannel randomChannel(std::mt19937_64 &rng, int trial)
+    {
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        RandomChannel c;
+        c.radius = 0.5 + 2.0 * unit(rng);
+        const Eigen::Vector3d heading = randomUnit(rng);
+        const TipFrame start(Eigen::Vector3d::Zero(), heading, heading.cross(randomUnit(rng)).normalized());
+        c.insertion.reachable = true;
+        c.insertion.arc = Arc::fromTip(start, c.radius, trial % 5 == 0 ? 0.0 : kPi * unit(rng));
+        c.insertion.straight = trial % 3 == 0 ? 0.0 : 2.0 * c.radius * unit(rng);
+        c.target = 3.0 * c.radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        return c;
+    }
+
     /** Problem \e spec with bounded curvature, as a document and as the reader gives it back. */
     Problem bounded(Problem problem)
     {
@@ -107,16 +130,10 @@ TEST(BoundedCurvature, TurningPointsHoldTheMinimumOfADenseScan)
     int compared = 0;
     for (int trial = 0; trial < 1500; ++trial)
     {
-        const double radius = 0.5 + 2.0 * unit(rng);
-        const Eigen::Vector3d heading = randomUnit(rng);
-        const Eigen::Vector3d bevel = heading.cross(randomUnit(rng)).normalized();
-        const TipFrame start(Eigen::Vector3d::Zero(), heading, bevel);
-        CsPath insertion;
-        insertion.reachable = true;
-        insertion.arc = Arc::fromTip(start, radius, trial % 5 == 0 ? 0.0 : kPi * unit(rng));
-        insertion.straight = trial % 3 == 0 ? 0.0 : 2.0 * radius * unit(rng);
-        const Eigen::Vector3d target =
-            3.0 * radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        const RandomChannel channel = randomChannel(rng, trial);
+        const double radius = channel.radius;
+        const CsPath &insertion = channel.insertion;
+        const Eigen::Vector3d &target = channel.target;
         const double upTo = insertion.endParam() * (trial % 4 == 0 ? unit(rng) : 1.0);
         const double dense = denseMinimum(insertion, upTo, target, 4000);
         const double found = candidateMinimum(insertion, upTo, target);
@@ -144,15 +161,10 @@ TEST(BoundedCurvature, TurningPointsUnderLimitsHoldTheEndsOfTheAllowedStretches)
     int ends = 0, newCandidates = 0;
     for (int trial = 0; trial < 3000; ++trial)
     {
-        const double radius = 0.5 + 2.0 * unit(rng);
-        const Eigen::Vector3d heading = randomUnit(rng);
-        const TipFrame start(Eigen::Vector3d::Zero(), heading, heading.cross(randomUnit(rng)).normalized());
-        CsPath insertion;
-        insertion.reachable = true;
-        insertion.arc = Arc::fromTip(start, radius, trial % 5 == 0 ? 0.0 : kPi * unit(rng));
-        insertion.straight = trial % 3 == 0 ? 0.0 : 2.0 * radius * unit(rng);
-        const Eigen::Vector3d target =
-            3.0 * radius * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        const RandomChannel channel = randomChannel(rng, trial);
+        const double radius = channel.radius;
+        const CsPath &insertion = channel.insertion;
+        const Eigen::Vector3d &target = channel.target;
         const double maxSweep = kPi * (0.05 + 0.9 * unit(rng));
         const double maxZ = target.z() + radius * unit(rng);
         const bool byDepth = trial % 2 == 1;
