@@ -36,6 +36,7 @@ add_library(needleplan_core
   search/IntermediateWaypoints.cpp
   search/CandidateTree.cpp
   search/ChainCostBound.cpp
+  search/FixedOrderEnumeration.cpp
   search/TurnCache.cpp
   search/MultiTargetSearch.cpp
   search/OrderSearch.cpp

@@ -26,7 +26,7 @@ namespace
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
     constexpr detail::ChainCostFloor kNoCutoff{kInfinity, kInfinity};
 
-    /** The floor of the first arc at \e rotation from \e port, as bestChainsFast() asks it. */
+    /** The floor of the first arc at \e rotation from \e port, as FixedOrderEnumeration asks it. */
     detail::ChainCostFloor floorAt(const detail::ChainCostBound &bound, double radius,
                                    const std::vector<Eigen::Vector3d> &targets, const Eigen::Vector3d &port,
                                    const std::vector<int> &order, double rotation,
