@@ -68,6 +68,69 @@ namespace needleplan
             std::mutex mutex_;
             std::atomic<bool> stopped_{false};
         };
+
+        /** The slots of the ports not searched to the end yet, in visiting order. */
+        std::vector<std::size_t> pendingSlots(const std::vector<char> &done)
+        {
+            std::vector<std::size_t> pending;
+            for (std::size_t slot = 0; slot < done.size(); ++slot)
+                if (!done[slot])
+                    pending.push_back(slot);
+            return pending;
+        }
+
+        /** The least damage of the ports searched to the end (by slot of \e visitOrder). */
+        double bestOfDonePorts(const std::vector<char> &done, const std::vector<std::size_t> &visitOrder,
+                               const std::vector<double> &minimum)
+        {
+            double best = kInfinity;
+            for (std::size_t slot = 0; slot < done.size(); ++slot)
+                if (done[slot])
+                    best = std::min(best, minimum[visitOrder[slot]]);
+            return best;
+        }
+
+        /** Runs \e work on \e count threads, this one among them. A worker's exception must
+            not reach std::thread (std::terminate): the first is kept, the others stopped through
+            \e shared, and it is rethrown once every worker has joined. */
+        template <class Work>
+        void runOnThreads(unsigned count, Work &work, SharedStop &shared)
+        {
+            std::mutex mutex;
+            std::exception_ptr failure;
+            auto worker = [&]() {
+                try
+                {
+                    work();
+                }
+                catch (...)
+                {
+                    std::lock_guard<std::mutex> lock(mutex);
+                    if (!failure)
+                        failure = std::current_exception();
+                    shared.force();
+                }
+            };
+            std::vector<std::thread> pool;
+            pool.reserve(count);
+            try
+            {
+                for (unsigned i = 1; i < count; ++i)
+                    pool.emplace_back(worker);
+            }
+            catch (...)  // no thread could be started: the workers running so far stop and join
+            {
+                shared.force();
+                for (std::thread &t : pool)
+                    t.join();
+                throw;
+            }
+            worker();
+            for (std::thread &t : pool)
+                t.join();
+            if (failure)
+                std::rethrow_exception(failure);
+        }
     }  // namespace
 
     PortSweep::PortSweep(const MultiTargetSearch &search, std::vector<Eigen::Vector3d> ports)
@@ -119,20 +182,12 @@ namespace needleplan
 
     bool PortSweep::advance(unsigned threads, const StopRequest &stop, const Progress &progress)
     {
-        std::vector<std::size_t> pending;
-        for (std::size_t slot = 0; slot < visitOrder_.size(); ++slot)
-            if (!done_[slot])
-                pending.push_back(slot);
+        const std::vector<std::size_t> pending = pendingSlots(done_);
         std::atomic<std::size_t> next{0};
-        double best = kInfinity;
-        for (std::size_t slot = 0; slot < visitOrder_.size(); ++slot)
-            if (done_[slot])
-                best = std::min(best, minimum_[visitOrder_[slot]]);
+        double best = bestOfDonePorts(done_, visitOrder_, minimum_);
         SharedStop shared(stop);
         const StopRequest stopNow = [&shared] { return shared(); };
         std::mutex mutex;
-        std::exception_ptr failure;
-
         auto work = [&]() {
             while (!stopNow())
             {
@@ -153,41 +208,7 @@ namespace needleplan
                     progress(searched_.load(), ports_.size(), best);
             }
         };
-        // A worker's exception must not reach std::thread (std::terminate): keep the first,
-        // stop the others, rethrow after every worker has joined.
-        auto worker = [&]() {
-            try
-            {
-                work();
-            }
-            catch (...)
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                if (!failure)
-                    failure = std::current_exception();
-                shared.force();
-            }
-        };
-        const unsigned count = workerCount(threads, pending.size());
-        std::vector<std::thread> pool;
-        pool.reserve(count);
-        try
-        {
-            for (unsigned i = 1; i < count; ++i)
-                pool.emplace_back(worker);
-        }
-        catch (...)  // no thread could be started: the workers running so far stop and join
-        {
-            shared.force();
-            for (std::thread &t : pool)
-                t.join();
-            throw;
-        }
-        worker();
-        for (std::thread &t : pool)
-            t.join();
-        if (failure)
-            std::rethrow_exception(failure);
+        runOnThreads(workerCount(threads, pending.size()), work, shared);
         if (searched_.load() == ports_.size() && !improved_)
             improveBest(stopNow);
         return complete();
