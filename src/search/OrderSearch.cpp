@@ -190,11 +190,38 @@ namespace needleplan::detail
             return ranked;
         }
 
-        /** rankByKey()'s order for \e nodes in increasing node (as a level of the beam is):
-            ties by key go to the lower node. */
+        /** Increasing key, ties to the lower node: for nodes listed in increasing node (as a
+            level of the beam is), the order a stable sort by key (byKey) gives. */
         bool byKeyThenNode(const std::pair<double, int> &a, const std::pair<double, int> &b)
         {
             return a.first < b.first || (a.first == b.first && a.second < b.second);
+        }
+
+        /** The beam: the \e width chains of \e level of least key that the validator allows
+            (their earlier arcs were checked when they entered the beam one depth up), into
+            \e beam in increasing key; false if \e stopPoll said stop first. Only the first
+            width in rank order are sorted at first: the rest only if blocked chains among them
+            leave the beam short (the order byKeyThenNode gives). */
+        bool selectBeam(const ChainGrowth &growth, CandidateTree &tree, const std::vector<int> &level, unsigned width,
+                        StopPoll &stopPoll, std::vector<int> &beam)
+        {
+            std::vector<std::pair<double, int>> ranked = keyed(growth, tree, level);
+            std::size_t sorted = std::min<std::size_t>(width, ranked.size());
+            std::nth_element(ranked.begin(), ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), byKeyThenNode);
+            std::sort(ranked.begin(), ranked.begin() + std::ptrdiff_t(sorted), byKeyThenNode);
+            for (std::size_t k = 0; k < ranked.size() && beam.size() < width; ++k)
+            {
+                if (stopPoll())
+                    return false;
+                if (k == sorted)
+                {
+                    std::sort(ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), byKeyThenNode);
+                    sorted = ranked.size();
+                }
+                if (growth.isChainValid(tree, ranked[k].second))
+                    beam.push_back(ranked[k].second);
+            }
+            return true;
         }
 
         /** The order with the target at \e from moved to \e to. */
@@ -422,27 +449,9 @@ namespace needleplan::detail
         std::size_t levelStart = 0;  // the level's nodes are the tree's from here on
         for (std::size_t depth = 0;; ++depth)
         {
-            // The beam: the least keys among the chains the validator allows (their earlier
-            // arcs were checked when they entered the beam one depth up).
-            // Only the first width in rank order are sorted at first: the rest only if blocked
-            // chains among them leave the beam short (the same order as rankByKey()'s).
             std::vector<int> beam;
-            std::vector<std::pair<double, int>> ranked = keyed(growth, tree, level);
-            std::size_t sorted = std::min<std::size_t>(width, ranked.size());
-            std::nth_element(ranked.begin(), ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), byKeyThenNode);
-            std::sort(ranked.begin(), ranked.begin() + std::ptrdiff_t(sorted), byKeyThenNode);
-            for (std::size_t k = 0; k < ranked.size() && beam.size() < width; ++k)
-            {
-                if (stopPoll())
-                    return std::nullopt;
-                if (k == sorted)
-                {
-                    std::sort(ranked.begin() + std::ptrdiff_t(sorted), ranked.end(), byKeyThenNode);
-                    sorted = ranked.size();
-                }
-                if (growth.isChainValid(tree, ranked[k].second))
-                    beam.push_back(ranked[k].second);
-            }
+            if (!selectBeam(growth, tree, level, width, stopPoll, beam))
+                return std::nullopt;
             if (beam.empty())
                 return std::nullopt;
             if (depth + 1 == n)
