@@ -37,6 +37,10 @@ namespace needleplan
 
         // ---------------------------------------------------------------- search sizes
 
+        /** \brief Most worker threads a caller may ask for (the CLI's --threads, the planner's
+            threads): a port is a thread's unit of work, and beyond this many a typo is likelier
+            than a machine. */
+        constexpr long long kMaxThreads = 256;
         /** \brief Most ports of a grid (1000 x 1000): the damage maps hold a value per port
             and order, so memory, not the work budget, would bind beyond. */
         constexpr std::size_t kMaxPorts = 1000000;

@@ -33,13 +33,32 @@ namespace needleplan
         space->setTargets(targets_, tolerance);
     }
 
+    std::uint32_t MultiTargetGoal::spaceMask() const
+    {
+        // A state's mask counts the space's targets. Another goal made on the same space may
+        // have set others: then this goal's are those of the space's at the same places, and a
+        // target the space does not record is never reached.
+        const std::vector<Eigen::Vector3d> &recorded = si_->getStateSpace()->as<NeedleStateSpace>()->getTargets();
+        if (recorded == targets_)
+            return si_->getStateSpace()->as<NeedleStateSpace>()->allTargets();
+        std::uint32_t mask = 0;
+        for (const Eigen::Vector3d &target : targets_)
+        {
+            const auto found = std::find(recorded.begin(), recorded.end(), target);
+            if (found == recorded.end())
+                return kUnrecorded;
+            mask |= std::uint32_t(1) << unsigned(found - recorded.begin());
+        }
+        return mask;
+    }
+
     bool MultiTargetGoal::isSatisfied(const ompl::base::State *state) const
     {
         // Every target reached, and the tip on one: the motion ends where the last one is reached.
         const auto *space = si_->getStateSpace()->as<NeedleStateSpace>();
-        const std::uint32_t all = space->allTargets();
-        return (NeedleStateSpace::getReached(state) & all) == all &&
-               space->targetsAt(NeedleStateSpace::getTipFrame(state).position()) != 0;
+        const std::uint32_t mine = spaceMask();
+        return mine != kUnrecorded && (NeedleStateSpace::getReached(state) & mine) == mine &&
+               (space->targetsAt(NeedleStateSpace::getTipFrame(state).position()) & mine) != 0;
     }
 
     bool MultiTargetGoal::isSatisfied(const ompl::base::State *state, double *distance) const
@@ -67,10 +86,16 @@ namespace needleplan
         const auto *s = state->as<ompl::base::SE3StateSpace::StateType>();
         const Eigen::Vector3d tip(s->getX(), s->getY(), s->getZ());
         const std::uint32_t reached = NeedleStateSpace::getReached(state);
+        const std::vector<Eigen::Vector3d> &recorded = si_->getStateSpace()->as<NeedleStateSpace>()->getTargets();
         double farthest = 0.0;
-        for (std::size_t i = 0; i < targets_.size(); ++i)
-            if ((reached & (std::uint32_t(1) << i)) == 0)
-                farthest = std::max(farthest, (targets_[i] - tip).norm());
+        for (const Eigen::Vector3d &target : targets_)
+        {
+            const auto found = std::find(recorded.begin(), recorded.end(), target);
+            const bool isReached =
+                found != recorded.end() && (reached & (std::uint32_t(1) << unsigned(found - recorded.begin()))) != 0;
+            if (!isReached)
+                farthest = std::max(farthest, (target - tip).norm());
+        }
         if (farthest == 0.0)  // all reached, the tip has moved on: the way back to the nearest
             farthest = (targets_[nearestTarget(state)] - tip).norm();
         // A target not reached yet is never within the tolerance of the goal.
@@ -82,7 +107,8 @@ namespace needleplan
         sampler_->sampleUniform(state);
         const Eigen::Vector3d &target = targets_[nextSample_++ % targets_.size()];
         state->as<ompl::base::SE3StateSpace::StateType>()->setXYZ(target.x(), target.y(), target.z());
-        NeedleStateSpace::setReached(state, si_->getStateSpace()->as<NeedleStateSpace>()->allTargets());
+        const std::uint32_t mine = spaceMask();
+        NeedleStateSpace::setReached(state, mine != kUnrecorded ? mine : 0);
     }
 
     unsigned int MultiTargetGoal::maxSampleCount() const

@@ -14,8 +14,6 @@
 
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/PlannerData.h>
-#include <ompl/base/goals/GoalState.h>
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
@@ -23,6 +21,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace needleplan
 {
@@ -47,28 +46,63 @@ namespace needleplan
             return {s->getX(), s->getY(), s->getZ()};
         }
 
-        /** The targets of a goal the planner understands, or nothing. */
+        /** Refuses \e value of parameter \e name outside [\e lo, \e hi] the way OMPL's
+            setParam() takes a refusal: as std::invalid_argument, so that setParam() returns false
+            and the parameter keeps its value (OMPL reads "-1" for an unsigned as 4294967295). */
+        void requireWithin(const char *name, unsigned value, long long lo, long long hi)
+        {
+            if ((long long)value < lo || (long long)value > hi)
+                throw std::invalid_argument(std::string("MultiTargetInsertion: ") + name + " must be between " +
+                                            std::to_string(lo) + " and " + std::to_string(hi) + ", not " +
+                                            std::to_string(value));
+        }
+
+        /** validatePorts(), its error as setParam() takes a refusal (std::invalid_argument). */
+        void requireValidPorts(const PortGrid &ports)
+        {
+            try
+            {
+                validatePorts(ports);
+            }
+            catch (const ProblemError &e)
+            {
+                throw std::invalid_argument(std::string("MultiTargetInsertion: the port region: ") + e.what());
+            }
+        }
+
+        /** The range of a parameter as declareParam() suggests it. */
+        std::string rangeOf(long long lo, long long hi)
+        {
+            return std::to_string(lo) + ":" + std::to_string(hi);
+        }
+
+        /** The targets of a goal the planner understands (a MultiTargetGoal), or nothing. A
+            GoalState is not one: it asks for an orientation at the end, which the needle's last
+            arc fixes, and a GoalStates asks for any one of its states, not all. */
         std::optional<std::vector<Eigen::Vector3d>> targetsOf(const ob::Goal *goal)
         {
             if (const auto *multi = dynamic_cast<const MultiTargetGoal *>(goal))
                 return multi->getTargets();
-            if (const auto *states = dynamic_cast<const ob::GoalStates *>(goal))
-            {
-                std::vector<Eigen::Vector3d> targets;
-                for (std::size_t i = 0; i < states->getStateCount(); ++i)
-                    targets.push_back(positionOf(states->getState(unsigned(i))));
-                return targets;
-            }
-            if (const auto *state = dynamic_cast<const ob::GoalState *>(goal))
-                return std::vector<Eigen::Vector3d>{positionOf(state->getState())};
             return std::nullopt;
         }
 
+        /** The first of \e points outside the position bounds of \e space, if any. */
+        std::optional<std::size_t> outsideBounds(const ob::SE3StateSpace &space,
+                                                 const std::vector<Eigen::Vector3d> &points)
+        {
+            const ob::RealVectorBounds &bounds = space.getBounds();
+            for (std::size_t i = 0; i < points.size(); ++i)
+                for (int k = 0; k < 3; ++k)
+                    if (!(points[i][k] >= bounds.low[std::size_t(k)] && points[i][k] <= bounds.high[std::size_t(k)]))
+                        return i;
+            return std::nullopt;
+        }
 
     }  // namespace
 
     MultiTargetInsertionPlanner::MultiTargetInsertionPlanner(const ob::SpaceInformationPtr &si)
-      : ob::Planner(si, "MultiTargetInsertion"), plan_(Plan::infeasible("not solved yet")), bestDamage_(kInfinity)
+      : ob::Planner(si, "MultiTargetInsertion"), plan_(Plan::infeasible("not solved yet")), bestDamage_(kInfinity),
+        bestCost_(kInfinity)
     {
         // Every plan it returns reaches every target; it optimises the damage over the ports
         // with worker threads.
@@ -78,7 +112,7 @@ namespace needleplan
         specs_.directed = true;
         declareParam<unsigned>("rotation_samples", this, &MultiTargetInsertionPlanner::setRotationSamples,
                                &MultiTargetInsertionPlanner::getRotationSamples,
-                               "1:" + std::to_string(limit::kMaxRotationSamples));
+                               rangeOf(1, limit::kMaxRotationSamples));
         declareParam<bool>("reachability_filter", this, &MultiTargetInsertionPlanner::setReachabilityFilter,
                            &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
         declareParam<bool>("tree_of_arcs", this, &MultiTargetInsertionPlanner::setTreeOfArcs,
@@ -89,23 +123,23 @@ namespace needleplan
                                   &MultiTargetInsertionPlanner::getOrderSearch,
                                   "auto,exhaustive,branch_and_bound,beam");
         declareParam<unsigned>("beam_width", this, &MultiTargetInsertionPlanner::setBeamWidth,
-                               &MultiTargetInsertionPlanner::getBeamWidth, "1:" + std::to_string(limit::kMaxBeamWidth));
+                               &MultiTargetInsertionPlanner::getBeamWidth, rangeOf(1, limit::kMaxBeamWidth));
         declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
-                               &MultiTargetInsertionPlanner::getThreads, "0:64");
+                               &MultiTargetInsertionPlanner::getThreads, rangeOf(0, limit::kMaxThreads));
         declareParam<unsigned>("intermediate_turns", this, &MultiTargetInsertionPlanner::setIntermediateTurns,
                                &MultiTargetInsertionPlanner::getIntermediateTurns,
-                               "0:" + std::to_string(limit::kMaxIntermediateTurns));
+                               rangeOf(0, limit::kMaxIntermediateTurns));
         declareParam<unsigned>("intermediate_rotations", this, &MultiTargetInsertionPlanner::setIntermediateRotations,
                                &MultiTargetInsertionPlanner::getIntermediateRotations,
-                               "1:" + std::to_string(limit::kMaxIntermediateRotations));
+                               rangeOf(1, limit::kMaxIntermediateRotations));
         declareParam<bool>("refine", this, &MultiTargetInsertionPlanner::setRefine,
                            &MultiTargetInsertionPlanner::getRefine, "0,1");
         declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
-                               &MultiTargetInsertionPlanner::getPortGridX, "1:1000");
+                               &MultiTargetInsertionPlanner::getPortGridX, rangeOf(1, (long long)limit::kMaxPorts));
         declareParam<unsigned>("port_grid_y", this, &MultiTargetInsertionPlanner::setPortGridY,
-                               &MultiTargetInsertionPlanner::getPortGridY, "1:1000");
+                               &MultiTargetInsertionPlanner::getPortGridY, rangeOf(1, (long long)limit::kMaxPorts));
         addPlannerProgressProperty("best tissue damage REAL", [this] { return fullPrecision(getBestDamage()); });
-        addPlannerProgressProperty("best cost REAL", [this] { return fullPrecision(getBestDamage()); });
+        addPlannerProgressProperty("best cost REAL", [this] { return fullPrecision(getBestCost()); });
         addPlannerProgressProperty("ports searched INTEGER",
                                    [this] { return std::to_string(getPortsSearched()); });
         addPlannerProgressProperty("ports INTEGER", [this] { return std::to_string(getPortCount()); });
@@ -157,6 +191,7 @@ namespace needleplan
         refined_.reset();
         plan_ = Plan::infeasible("not solved yet");
         bestDamage_ = kInfinity;
+        bestCost_ = kInfinity;
         portsSearched_ = 0;
         portCount_ = 0;
         searchedTargets_.clear();
@@ -166,6 +201,7 @@ namespace needleplan
 
     void MultiTargetInsertionPlanner::setPortRegion(const PortGrid &ports)
     {
+        requireValidPorts(ports);
         portRegion_ = ports;
         resetSearch();
     }
@@ -178,11 +214,7 @@ namespace needleplan
 
     void MultiTargetInsertionPlanner::setRotationSamples(unsigned samples)
     {
-        if (samples < 1)
-        {
-            OMPL_ERROR("%s: rotation_samples must be >= 1; keeping the current value", getName().c_str());
-            return;
-        }
+        requireWithin("rotation_samples", samples, 1, limit::kMaxRotationSamples);
         settings_.rotationSamples = samples;
         resetSearch();
     }
@@ -203,8 +235,9 @@ namespace needleplan
     {
         const std::optional<Steering> steering = steeringFromName(name);
         if (!steering)
-            return OMPL_ERROR("%s: steering must be constant_curvature or bounded_curvature, not '%s'",
-                              getName().c_str(), name.c_str());
+            throw std::invalid_argument("MultiTargetInsertion: steering must be constant_curvature or "
+                                        "bounded_curvature, not '" +
+                                        name + "'");
         settings_.steering = *steering;
         resetSearch();
     }
@@ -220,8 +253,9 @@ namespace needleplan
         else if (name == orderSearchName(OrderSearch::Beam))
             orderSearch_ = OrderSearch::Beam;
         else
-            return OMPL_ERROR("%s: order_search must be auto, exhaustive, branch_and_bound or beam, not '%s'",
-                              getName().c_str(), name.c_str());
+            throw std::invalid_argument("MultiTargetInsertion: order_search must be auto, exhaustive, "
+                                        "branch_and_bound or beam, not '" +
+                                        name + "'");
         resetSearch();
     }
 
@@ -232,29 +266,21 @@ namespace needleplan
 
     void MultiTargetInsertionPlanner::setBeamWidth(unsigned width)
     {
-        settings_.beamWidth = std::max(1u, width);
+        requireWithin("beam_width", width, 1, limit::kMaxBeamWidth);
+        settings_.beamWidth = width;
         resetSearch();
     }
 
     void MultiTargetInsertionPlanner::setIntermediateTurns(unsigned turns)
     {
-        if (turns > limit::kMaxIntermediateTurns)
-        {
-            OMPL_ERROR("%s: intermediate_turns must be at most %lld; keeping the current value", getName().c_str(),
-                       limit::kMaxIntermediateTurns);
-            return;
-        }
+        requireWithin("intermediate_turns", turns, 0, limit::kMaxIntermediateTurns);
         settings_.maxIntermediateTurns = turns;
         resetSearch();
     }
 
     void MultiTargetInsertionPlanner::setIntermediateRotations(unsigned rotations)
     {
-        if (rotations < 1)
-        {
-            OMPL_ERROR("%s: intermediate_rotations must be >= 1; keeping the current value", getName().c_str());
-            return;
-        }
+        requireWithin("intermediate_rotations", rotations, 1, limit::kMaxIntermediateRotations);
         settings_.intermediateRotations = rotations;
         resetSearch();
     }
@@ -277,32 +303,35 @@ namespace needleplan
 
     void MultiTargetInsertionPlanner::setThreads(unsigned threads)
     {
+        requireWithin("threads", threads, 0, limit::kMaxThreads);
         settings_.threads = threads;
     }
 
     void MultiTargetInsertionPlanner::setPortGridX(unsigned nx)
     {
-        if (nx < 1)
+        requireWithin("port_grid_x", nx, 1, (long long)limit::kMaxPorts);
+        if (portRegion_)
         {
-            OMPL_ERROR("%s: port_grid_x must be >= 1; keeping the current value", getName().c_str());
-            return;
+            PortGrid region = *portRegion_;
+            region.nx = nx;
+            requireValidPorts(region);
+            portRegion_ = region;
         }
         gridX_ = nx;
-        if (portRegion_)
-            portRegion_->nx = nx;
         resetSearch();
     }
 
     void MultiTargetInsertionPlanner::setPortGridY(unsigned ny)
     {
-        if (ny < 1)
+        requireWithin("port_grid_y", ny, 1, (long long)limit::kMaxPorts);
+        if (portRegion_)
         {
-            OMPL_ERROR("%s: port_grid_y must be >= 1; keeping the current value", getName().c_str());
-            return;
+            PortGrid region = *portRegion_;
+            region.ny = ny;
+            requireValidPorts(region);
+            portRegion_ = region;
         }
         gridY_ = ny;
-        if (portRegion_)
-            portRegion_->ny = ny;
         resetSearch();
     }
 
@@ -336,9 +365,11 @@ namespace needleplan
 
     bool MultiTargetInsertionPlanner::thresholdMet() const
     {
+        // Under another objective a plan's cost is known only from its path: the search, which
+        // minimises the damage, then runs on.
         const ob::OptimizationObjectivePtr &objective = pdef_->getOptimizationObjective();
         const double best = bestDamage_.load();
-        return objective && std::isfinite(best) && objective->isSatisfied(ob::Cost(best));
+        return objective && costIsDamage_ && std::isfinite(best) && objective->isSatisfied(ob::Cost(best));
     }
 
     bool MultiTargetInsertionPlanner::prepare(ob::PlannerStatus &failure)
@@ -347,7 +378,9 @@ namespace needleplan
         const std::optional<std::vector<Eigen::Vector3d>> targets = targetsOf(pdef_->getGoal().get());
         if (!targets)
         {
-            OMPL_ERROR("%s: the goal must be a MultiTargetGoal, GoalState or GoalStates", getName().c_str());
+            OMPL_ERROR("%s: the goal must be a MultiTargetGoal (a GoalState's orientation is not one the needle can "
+                       "choose, and a GoalStates is met by any one of its states)",
+                       getName().c_str());
             failure = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
             return false;
         }
@@ -376,12 +409,8 @@ namespace needleplan
         }
         std::vector<Eigen::Vector3d> ports = candidatePorts();
         const double skinZ = portRegion_ ? portRegion_->z : -kInfinity;
-        if (ports.empty())
-        {
-            OMPL_ERROR("%s: no candidate port: set a port region or add start states", getName().c_str());
-            failure = ob::PlannerStatus::INVALID_START;
+        if (!validPlaces(space, *targets, ports, failure))
             return false;
-        }
         // The path's states record these targets (a GoalState's too, not only a MultiTargetGoal's).
         if (space.getTargets() != *targets)
         {
@@ -400,6 +429,32 @@ namespace needleplan
         return true;
     }
 
+    bool MultiTargetInsertionPlanner::validPlaces(const NeedleStateSpace &space,
+                                                  const std::vector<Eigen::Vector3d> &targets,
+                                                  const std::vector<Eigen::Vector3d> &ports,
+                                                  ob::PlannerStatus &failure) const
+    {
+        auto refuse = [&](ob::PlannerStatus status, const std::string &why) {
+            OMPL_ERROR("%s: %s", getName().c_str(), why.c_str());
+            failure = status;
+            return false;
+        };
+        if (ports.empty())
+            return refuse(ob::PlannerStatus::INVALID_START, "no candidate port: set a port region or add start states");
+        const std::optional<std::size_t> start = portRegion_ ? std::nullopt : outsideBounds(space, ports);
+        if (start)
+            return refuse(ob::PlannerStatus::INVALID_START,
+                          "start state " + std::to_string(*start) + " lies outside the state space's bounds");
+        if (const std::optional<std::size_t> outside = outsideBounds(space, targets))
+            return refuse(ob::PlannerStatus::INVALID_GOAL,
+                          "target " + std::to_string(*outside + 1) + " lies outside the state space's bounds");
+        for (std::size_t i = 0; portRegion_ && i < targets.size(); ++i)
+            if (!(targets[i].z() > portRegion_->z))
+                return refuse(ob::PlannerStatus::INVALID_GOAL,
+                              "target " + std::to_string(i + 1) + " lies on the skin side of the port plane");
+        return true;
+    }
+
     ob::PlannerStatus MultiTargetInsertionPlanner::solve(const ob::PlannerTerminationCondition &ptc)
     {
         if (!setup_)
@@ -411,6 +466,7 @@ namespace needleplan
         }
         if (!pdef_->hasOptimizationObjective())
             pdef_->setOptimizationObjective(std::make_shared<TissueDamageObjective>(si_));
+        costIsDamage_ = dynamic_cast<const TissueDamageObjective *>(pdef_->getOptimizationObjective().get()) != nullptr;
         if (sweep_ && problemChanged())
             resetSearch();
         ob::PlannerStatus failure;
@@ -424,6 +480,8 @@ namespace needleplan
                             [this](std::size_t searched, std::size_t, double best) {
                                 portsSearched_ = searched;
                                 bestDamage_ = best;
+                                if (costIsDamage_)
+                                    bestCost_ = best;
                             });
         portsSearched_ = sweep_->searched();
         adoptBest();
@@ -438,10 +496,12 @@ namespace needleplan
             return ob::PlannerStatus::ABORT;
         }
         const ob::OptimizationObjectivePtr &objective = pdef_->getOptimizationObjective();
-        ob::PlannerSolution solution(pathOf(plan_));
+        const std::shared_ptr<og::PathGeometric> path = pathOf(plan_);
+        const ob::Cost cost = costIsDamage_ ? ob::Cost(plan_.tissueDamage) : path->cost(objective);
+        bestCost_ = cost.value();
+        ob::PlannerSolution solution(path);
         solution.setPlannerName(getName());
-        const ob::Cost damage(plan_.tissueDamage);
-        solution.setOptimized(objective, damage, objective->isSatisfied(damage));
+        solution.setOptimized(objective, cost, objective->isSatisfied(cost));
         pdef_->addSolutionPath(solution);
         OMPL_INFORM("%s: tissue damage %.9g, optimised over %zu of %zu ports", getName().c_str(), plan_.tissueDamage,
                     sweep_->searched(), sweep_->ports().size());
@@ -467,6 +527,8 @@ namespace needleplan
         }
         plan_ = Plan::fromChain(*chain_);
         bestDamage_ = chain_->damage();
+        if (costIsDamage_)
+            bestCost_ = bestDamage_.load();
         buildTree(*chain_);
     }
 
@@ -504,9 +566,12 @@ namespace needleplan
         // Vertices: the port, each turning point (where the insertion branches), each target;
         // edges: the pieces of arc between them, weighted by their length.
         freeTreeStates();
-        auto vertex = [this](const TipFrame &frame) {
+        // Each state records the targets reached when the needle first gets there.
+        std::uint32_t reached = 0;
+        auto vertex = [this, &reached](const TipFrame &frame) {
             treeStates_.push_back(si_->allocState());
             NeedleStateSpace::setTipFrame(treeStates_.back(), frame);
+            NeedleStateSpace::setReached(treeStates_.back(), reached);
             return treeStates_.size() - 1;
         };
         const std::size_t n = chain.arcs.size();
@@ -536,6 +601,8 @@ namespace needleplan
                 }
                 startVertex[child] = from;
             }
+            if (chain.arcs[k].target >= 0)
+                reached |= std::uint32_t(1) << unsigned(chain.arcs[k].target);
             const std::size_t target = vertex(arc.frameAt(arc.endParam()));
             treeEdges_.push_back({from, target, radius * (arc.endParam() - at)});
             treeTargets_.push_back(target);

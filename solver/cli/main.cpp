@@ -1,6 +1,7 @@
 // needleplan: plans a multi-target, single-puncture needle insertion from a problem file.
 #include "Summary.h"
 
+#include "needleplan/Limits.h"
 #include "needleplan/plan/PlanSampling.h"
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
@@ -170,8 +171,9 @@ namespace
         if (o.command != "plan" || o.problem.empty())
             throw po::error(o.command.empty() || o.command == "plan" ? "a problem file is needed"
                                                                        : "unknown command '" + o.command + "'");
-        if (o.threads < 0 || o.threads > 256)
-            throw po::error("--threads must be between 0 (all hardware threads) and 256");
+        if (o.threads < 0 || o.threads > limit::kMaxThreads)
+            throw po::error("--threads must be between 0 (all hardware threads) and " +
+                            std::to_string(limit::kMaxThreads));
         if (vm.count("pareto") && (o.pareto < 0 || o.pareto > 3))
             throw po::error("--pareto must be between 0 and 3");
         // "-o --quiet" would write the plan to a file named --quiet.

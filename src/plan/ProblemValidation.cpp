@@ -540,6 +540,11 @@ namespace needleplan
                               "coincides with " + indexed("targets", j));
     }
 
+    void validatePorts(const PortGrid &ports)
+    {
+        checkPorts(ports);
+    }
+
     void validateProblem(const Problem &p, const ObstacleFields &names)
     {
         checkPositive("needle.radius", p.radius);
@@ -553,7 +558,7 @@ namespace needleplan
 
         validateTargets(p.targets, p.radius, p.orderSearch);
         checkTargetLabels(p.targetLabels, p.targets.size());
-        checkPorts(p.ports);
+        validatePorts(p.ports);
         checkPortFrame(p.portFrame);
         const bool placed = !isIdentityFrame(p.portFrame);
         const Eigen::Isometry3d toSolver = p.portFrame.inverse(Eigen::Isometry);

@@ -1,14 +1,18 @@
 #include "needleplan/statespaces/NeedleStateSpace.h"
 
+#include "needleplan/Limits.h"
+
 #include <ompl/base/StateSampler.h>
 #include <ompl/util/Exception.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <cstring>
 #include <limits>
 #include <ostream>
+#include <sstream>
 #include <string>
 
 namespace needleplan
@@ -56,17 +60,33 @@ namespace needleplan
     {
         setName("Needle" + getName());
         setRadius(radius);
+        // setParam() takes a refusal as std::invalid_argument (it then returns false).
         params().declareParam<double>(
-            "radius", [this](double r) { setRadius(r); }, [this] { return radius_; });
+            "radius",
+            [this](double r) {
+                try
+                {
+                    setRadius(r);
+                }
+                catch (const ompl::Exception &e)
+                {
+                    throw std::invalid_argument(e.what());
+                }
+            },
+            [this] { return radius_; });
         params().declareParam<bool>(
             "duty_cycled", [this](bool d) { setDutyCycled(d); }, [this] { return dutyCycled_; });
     }
 
     void NeedleStateSpace::setRadius(double radius)
     {
-        if (!(radius > 0.0) || !std::isfinite(radius))
-            throw ompl::Exception("NeedleStateSpace: the radius must be a finite number > 0, not " +
-                                  std::to_string(radius));
+        if (!(radius >= limit::kMinRadius && radius <= limit::kMaxMagnitude))
+        {
+            std::ostringstream message;
+            message << "NeedleStateSpace: the radius must be between " << limit::kMinRadius << " and "
+                    << limit::kMaxMagnitude << ", not " << radius;
+            throw ompl::Exception(message.str());
+        }
         radius_ = radius;
     }
 

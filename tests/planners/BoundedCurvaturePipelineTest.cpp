@@ -437,9 +437,9 @@ TEST(BoundedCurvaturePlanner, TheSteeringParameterReadsBackRefusesUnknownNamesAn
     EXPECT_EQ(value, "bounded_curvature");
     for (const char *unknown : {"duty_cycled", "Bounded_Curvature", "", "constant_curvature "})
     {
-        planner.params().setParam("steering", unknown);
+        EXPECT_FALSE(planner.params().setParam("steering", unknown)) << "'" << unknown << "'";
         EXPECT_EQ(planner.getSteering(), "bounded_curvature") << "'" << unknown << "'";
-        planner.setSteering(unknown);
+        EXPECT_THROW(planner.setSteering(unknown), std::invalid_argument) << "'" << unknown << "'";
         EXPECT_EQ(planner.getSteering(), "bounded_curvature") << "'" << unknown << "'";
     }
 

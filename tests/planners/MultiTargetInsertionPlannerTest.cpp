@@ -15,6 +15,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 
 using namespace needleplan;
@@ -188,7 +189,7 @@ TEST(MultiTargetInsertionPlanner, SettingsAreOmplParametersAndDataIsATreeOfArcs)
     EXPECT_TRUE(params.setParam("rotation_samples", "91"));
     EXPECT_TRUE(params.setParam("port_grid_x", "11"));
     EXPECT_TRUE(params.setParam("port_grid_y", "11"));
-    params.setParam("rotation_samples", "0");  // refused with an error: the value stays
+    EXPECT_FALSE(params.setParam("rotation_samples", "0"));  // refused: the value stays
     EXPECT_EQ(example.planner->getRotationSamples(), 91u);
     const auto &progress = example.planner->getPlannerProgressProperties();
     EXPECT_EQ(progress.count("best tissue damage REAL"), 1u);
@@ -208,6 +209,13 @@ TEST(MultiTargetInsertionPlanner, SettingsAreOmplParametersAndDataIsATreeOfArcs)
     EXPECT_EQ(data.numGoalVertices(), 3u);
     EXPECT_EQ(data.numVertices(), 6u);  // port, two turning points, three targets
     EXPECT_EQ(data.numEdges(), 5u);
+    // Each vertex records the targets reached when the needle gets there: the last target's
+    // satisfies the goal, the others do not.
+    unsigned satisfying = 0;
+    for (unsigned g = 0; g < data.numGoalVertices(); ++g)
+        satisfying += example.pdef->getGoal()->isSatisfied(data.getGoalVertex(g).getState()) ? 1 : 0;
+    EXPECT_EQ(satisfying, 1u);
+    EXPECT_EQ(NeedleStateSpace::getReached(data.getStartVertex(0).getState()), 0u);
     double length = 0.0;
     for (unsigned v = 0; v < data.numVertices(); ++v)
     {
@@ -286,14 +294,46 @@ TEST(MultiTargetInsertionPlanner, RefusesWhatItCannotPlan)
     example.planner->clear();
     EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::INVALID_GOAL);
 
-    // A target beyond the tissue (the space's bounds): every port searched, no plan, a reason.
-    example.pdef->setGoal(
-        std::make_shared<MultiTargetGoal>(example.si, std::vector<Eigen::Vector3d>{{0.5, 0.5, 2.5}}, 0.0));
+    // A GoalState asks for an orientation at the end, a GoalStates for any one of its states.
+    ob::ScopedState<> goalState(example.si);
+    goalState.random();
+    example.pdef->setGoalState(goalState, 0.01);
     example.planner->clear();
+    EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+    auto states = std::make_shared<ob::GoalStates>(example.si);
+    states->addState(goalState);
+    example.pdef->setGoal(states);
+    example.planner->clear();
+    EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+
+    // A target beyond the tissue (the space's bounds), or on the skin side of the ports.
     example.planner->setPortRegion(PortGrid{0.0, 0.1, 0.0, 0.1, 0.0, 3, 3});
-    EXPECT_EQ(example.planner->solve(10.0), ob::PlannerStatus::ABORT);
-    EXPECT_FALSE(example.planner->getPlan().feasible);
-    EXPECT_FALSE(example.planner->getPlan().reason.empty());
+    for (const Eigen::Vector3d &target : {Eigen::Vector3d(0.5, 0.5, 2.5), Eigen::Vector3d(0.5, 0.5, 0.0)})
+    {
+        example.pdef->setGoal(std::make_shared<MultiTargetGoal>(example.si, std::vector<Eigen::Vector3d>{target}, 0.0));
+        example.planner->clear();
+        EXPECT_EQ(example.planner->solve(10.0), ob::PlannerStatus::INVALID_GOAL) << target.transpose();
+    }
+
+    // Without a port region the start states are the ports: one outside the bounds is refused.
+    example.pdef->setGoal(
+        std::make_shared<MultiTargetGoal>(example.si, std::vector<Eigen::Vector3d>{{0.5, 0.5, 1.5}}, 0.0));
+    example.planner->clearPortRegion();
+    ob::ScopedState<> outside(example.si);
+    outside.random();
+    outside[0] = 5.0;
+    example.pdef->clearStartStates();
+    example.pdef->addStartState(outside);
+    EXPECT_EQ(example.planner->solve(1.0), ob::PlannerStatus::INVALID_START);
+
+    // A valid problem without a plan (a checker that refuses everything deeper than 0.9):
+    // every port searched, no plan, a reason.
+    OmplExample walled("paper_example1.json",
+                       [](const ob::State *state) { return state->as<ob::SE3StateSpace::StateType>()->getZ() < 0.9; });
+    walled.planner->setPortRegion(PortGrid{0.0, 0.1, 0.0, 0.1, 0.0, 3, 3});
+    EXPECT_EQ(walled.planner->solve(10.0), ob::PlannerStatus::ABORT);
+    EXPECT_FALSE(walled.planner->getPlan().feasible);
+    EXPECT_FALSE(walled.planner->getPlan().reason.empty());
 
     auto plain = std::make_shared<ob::SE3StateSpace>();
     ob::RealVectorBounds bounds(3);

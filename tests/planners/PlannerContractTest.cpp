@@ -4,6 +4,7 @@
 #include "needleplan/plan/ProblemReader.h"
 #include "needleplan/plan/ProblemWriter.h"
 #include "needleplan/plan/RandomProblem.h"
+#include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
 #include "needleplan/planners/ProblemSetup.h"
 #include "needleplan/solver/ProblemSolver.h"
@@ -13,8 +14,11 @@
 
 #include <gtest/gtest.h>
 
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include <atomic>
 #include <chrono>
@@ -214,4 +218,124 @@ TEST(PlannerContract, TheBeamsImprovedAnswerIsTheClisAndAnotherSolveKeepsIt)
     ASSERT_EQ(example.planner->solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
     EXPECT_EQ(planToJson(example.planner->getPlan()), plan);
     example.expectReplays();
+}
+
+TEST(PlannerContract, SetParamRefusesEveryValueOutsideItsRangeAndKeepsTheOldOne)
+{
+    OmplProblem ompl(coarseExampleOne(), [](const ob::State *) { return true; });
+    ob::ParamSet &params = ompl.planner->params();
+    // OMPL reads "-1" for an unsigned parameter as 4294967295: refused as too large.
+    const std::vector<std::pair<std::string, std::vector<std::string>>> refused = {
+        {"rotation_samples", {"0", "-1", "100001"}},
+        {"beam_width", {"0", "-1", "1000001"}},
+        {"threads", {"-1", "257"}},
+        {"intermediate_turns", {"4", "-1"}},
+        {"intermediate_rotations", {"0", "3601", "-1"}},
+        {"port_grid_x", {"0", "-1", "1000001"}},
+        {"port_grid_y", {"0", "-1", "1000001"}},
+        {"steering", {"duty_cycled", ""}},
+        {"order_search", {"bogus", "Beam"}},
+    };
+    for (const auto &[name, values] : refused)
+        for (const std::string &value : values)
+        {
+            const std::string before = params.getParam(name)->getValue();
+            EXPECT_FALSE(params.setParam(name, value)) << name << " = '" << value << "'";
+            EXPECT_EQ(params.getParam(name)->getValue(), before) << name << " = '" << value << "'";
+        }
+    // 1000 x 1001 ports are more than a grid may have; a count above 1 on an empty range is none.
+    EXPECT_TRUE(params.setParam("port_grid_x", "1000"));
+    EXPECT_FALSE(params.setParam("port_grid_y", "1001"));
+    EXPECT_TRUE(params.setParam("port_grid_x", "11"));
+    ompl.planner->setPortRegion(PortGrid{0.3, 0.3, 0.0, 1.0, 0.0, 1, 11});
+    EXPECT_FALSE(params.setParam("port_grid_x", "5"));
+    EXPECT_EQ(ompl.planner->getPortGridX(), 1u);
+    EXPECT_THROW(ompl.planner->setPortRegion(PortGrid{0.0, 1.0, 0.0, 1.0, 0.0, 1, 11}), std::invalid_argument);
+    EXPECT_THROW(ompl.planner->setRotationSamples(0), std::invalid_argument);
+    // Values within the ranges are taken, and the plan is the CLI's with them.
+    EXPECT_TRUE(params.setParam("rotation_samples", "31"));
+    EXPECT_TRUE(params.setParam("threads", "2"));
+    EXPECT_EQ(ompl.planner->getRotationSamples(), 31u);
+    ompl.planner->setPortRegion(ompl.problem.ports);
+    ASSERT_EQ(ompl.planner->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+    Problem same = ompl.problem;
+    same.rotationSamples = 31;
+    EXPECT_EQ(planToJson(ompl.planner->getPlan()), planToJson(solveProblem(same, 1).plan));
+    ompl.expectReplays();
+}
+
+namespace
+{
+    /** A user's objective that is not the tissue damage: each motion of the path costs 1. */
+    class MotionCount : public ob::OptimizationObjective
+    {
+    public:
+        explicit MotionCount(const ob::SpaceInformationPtr &si) : ob::OptimizationObjective(si)
+        {
+        }
+        ob::Cost stateCost(const ob::State *) const override
+        {
+            return ob::Cost(0.0);
+        }
+        ob::Cost motionCost(const ob::State *, const ob::State *) const override
+        {
+            return ob::Cost(1.0);
+        }
+    };
+}  // namespace
+
+TEST(PlannerContract, UnderAnotherObjectiveTheCostIsThePathsAndItsThresholdDoesNotStopTheDamageSearch)
+{
+    OmplProblem ompl(coarseExampleOne(), [](const ob::State *) { return true; });
+    auto objective = std::make_shared<MotionCount>(ompl.si);
+    objective->setCostThreshold(ob::Cost(10.0));  // the plan's path has far more motions
+    ompl.pdef->setOptimizationObjective(objective);
+    ompl.planner->setThreads(2);
+    ASSERT_EQ(ompl.planner->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+    // Every port searched: a threshold on another cost cannot be judged from the damage.
+    EXPECT_EQ(ompl.planner->getPortsSearched(), ompl.planner->getPortCount());
+    const ob::PathPtr path = ompl.pdef->getSolutionPath();
+    const double motions = double(path->as<ompl::geometric::PathGeometric>()->getStateCount() - 1);
+    EXPECT_EQ(path->cost(objective).value(), motions);
+    EXPECT_EQ(ompl.planner->getBestCost(), motions);
+    EXPECT_EQ(std::stod(ompl.planner->getPlannerProgressProperties().at("best cost REAL")()), motions);
+    EXPECT_NE(ompl.planner->getBestDamage(), motions);
+    const std::vector<ob::PlannerSolution> solutions = ompl.pdef->getSolutions();
+    ASSERT_FALSE(solutions.empty());
+    EXPECT_EQ(solutions.front().cost_.value(), motions);
+    EXPECT_FALSE(solutions.front().optimized_);  // the threshold is not met
+    EXPECT_EQ(planToJson(ompl.planner->getPlan()), planToJson(solveProblem(ompl.problem, 1).plan));
+    ompl.expectReplays();
+}
+
+TEST(PlannerContract, AGoalMadeLaterOnTheSameSpaceNeverSatisfiesAnEarlierOneByItsTargets)
+{
+    OmplProblem ompl(coarseExampleOne(), [](const ob::State *) { return true; });
+    const std::vector<Eigen::Vector3d> &targets = ompl.problem.targets;
+    const MultiTargetGoal first(ompl.si, targets, 1e-6);
+    ob::ScopedState<> state(ompl.si);
+    state.random();
+    auto placeAt = [&state](const Eigen::Vector3d &p, std::uint32_t reached) {
+        state->as<ob::SE3StateSpace::StateType>()->setXYZ(p.x(), p.y(), p.z());
+        NeedleStateSpace::setReached(state.get(), reached);
+    };
+    // A later goal of one other target: its state satisfies it, never the first goal.
+    const Eigen::Vector3d elsewhere(0.5, 0.5, 1.0);
+    const MultiTargetGoal other(ompl.si, {elsewhere}, 1e-6);
+    placeAt(elsewhere, 1u);
+    EXPECT_TRUE(other.isSatisfied(state.get()));
+    EXPECT_FALSE(first.isSatisfied(state.get()));
+    placeAt(targets[2], 1u);
+    EXPECT_FALSE(first.isSatisfied(state.get()));
+    double distance = 0.0;
+    EXPECT_FALSE(first.isSatisfied(state.get(), &distance));
+    EXPECT_GT(distance, 0.0);
+    // A later goal of the same targets in another order: the first reads its bits there.
+    const MultiTargetGoal reversed(ompl.si, {targets[2], targets[1], targets[0]}, 1e-6);
+    placeAt(targets[0], 7u);
+    EXPECT_TRUE(first.isSatisfied(state.get()));
+    EXPECT_TRUE(reversed.isSatisfied(state.get()));
+    placeAt(targets[0], 3u);  // the reversed order's first two: targets 3 and 2
+    EXPECT_FALSE(first.isSatisfied(state.get()));
+    EXPECT_FALSE(reversed.isSatisfied(state.get()));
 }

@@ -174,8 +174,14 @@ TEST(NeedleStateSpace, RejectsABadRadius)
     EXPECT_THROW(NeedleStateSpace(-1.0), ompl::Exception);
     EXPECT_THROW(NeedleStateSpace(std::nan("")), ompl::Exception);
     NeedleStateSpace space(2.0);
-    space.params().setParam("radius", "3.5");
+    EXPECT_TRUE(space.params().setParam("radius", "3.5"));
     EXPECT_EQ(space.getRadius(), 3.5);
+    // Through setParam a bad radius is refused as OMPL expects: false, and the radius stays.
+    for (const char *bad : {"-1", "0", "-0", "1e-320"})
+    {
+        EXPECT_FALSE(space.params().setParam("radius", bad)) << bad;
+        EXPECT_EQ(space.getRadius(), 3.5) << bad;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(FixedAndDutyCycled, NeedleSpaceTest, ::testing::Values(false, true),

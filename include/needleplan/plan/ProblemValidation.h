@@ -71,6 +71,12 @@ namespace needleplan
     void validateTargets(const std::vector<Eigen::Vector3d> &targets, double radius,
                          std::optional<OrderSearch> orderSearch = std::nullopt);
 
+    /** \brief The checks on a port grid alone (the OMPL planner's port region): finite
+        ranges with min <= max, 1 to limit::kMaxPorts ports in all, a count of 1 exactly for an
+        empty range. Throws ProblemError naming "ports.x", "ports.y", "ports.z" or
+        "ports.grid[k]". validateProblem() calls it. */
+    void validatePorts(const PortGrid &ports);
+
     /** \brief The most targets \e search takes: limit::kMaxExhaustiveTargets,
         limit::kMaxBranchAndBoundTargets or limit::kMaxTargets. */
     std::size_t maxTargetsFor(OrderSearch search);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <cstdint>
 #include <vector>
 
 namespace needleplan
@@ -21,7 +22,10 @@ namespace needleplan
         if it reached every target too. With ArcMotionValidator (which the multi-target planner
         installs), no path simplification can drop a target. Goal samples are tip states at the
         targets, in turn, with uniformly random orientations and every target reached. Targets
-        are numbered from 1 in the order given, as in plan files (bit i - 1 of the mask). */
+        are numbered from 1 in the order given, as in plan files (bit i - 1 of the mask).
+        A later goal on the same space sets the space's targets to its own: this goal then reads
+        its targets' bits where the space records them, and a target the space no longer
+        records counts as not reached (never a state satisfied by another goal's targets). */
     class MultiTargetGoal : public ompl::base::GoalSampleableRegion
     {
     public:
@@ -52,6 +56,11 @@ namespace needleplan
         unsigned int maxSampleCount() const override;
 
     private:
+        /** The bits of this goal's targets in the masks the space's states record, or
+            kUnrecorded if the space does not record one of them (another goal set its targets). */
+        std::uint32_t spaceMask() const;
+        static constexpr std::uint32_t kUnrecorded = 0;
+
         std::vector<Eigen::Vector3d> targets_;
         ompl::base::StateSamplerPtr sampler_;
         mutable std::atomic<std::size_t> nextSample_{0};

@@ -19,6 +19,7 @@
 namespace needleplan
 {
     class ArcValidator;
+    class NeedleStateSpace;
     class MultiTargetSearch;
     class PortSweep;
 
@@ -27,8 +28,9 @@ namespace needleplan
         length) over the candidate ports, target orders and first-arc rotations.
 
         Inputs: the state space must be a NeedleStateSpace (its radius is the needle's, its
-        position bounds are the tissue box). The goal is a MultiTargetGoal (or a GoalState /
-        GoalStates, whose positions are the targets). The candidate ports are the grid of a port
+        position bounds are the tissue box). The goal is a MultiTargetGoal (a GoalState's
+        orientation is not one the needle can choose, and a GoalStates is met by any one of its
+        states, so both get UNRECOGNIZED_GOAL_TYPE). The candidate ports are the grid of a port
         region set with setPortRegion() (the skin rectangle of docs/format.md, whose z is the
         skin plane); without one, the positions of the problem's start states (their
         orientations are not used: the first arc fixes the heading). Every arc is checked
@@ -50,6 +52,9 @@ namespace needleplan
         search. The solution path holds tip states along the whole motion, insertions,
         retractions and spins; its length and its cost under TissueDamageObjective are the
         plan's tissue damage; getPlan() gives the executable plan of docs/format.md.
+
+        Every setter of a parameter (declareParam) refuses a value outside the parameter's range
+        with std::invalid_argument and keeps the old one, so that OMPL's setParam() returns false.
 
         @par External documentation
         The multi-target, single-puncture insert-retract-turn planning of Algorithms 1 and 2
@@ -107,7 +112,7 @@ namespace needleplan
         /** \brief How each insertion bends: "constant_curvature" (the default, the paper's arcs)
             or "bounded_curvature" (any curvature up to 1/R: each insertion the shortest CS path
             from where it starts; the state space must then be duty-cycled). An unknown name is
-            refused with an error and leaves the setting as it was. */
+            refused (std::invalid_argument) and leaves the setting as it was. */
         void setSteering(const std::string &name);
         /** \brief The steering's name. */
         std::string getSteering() const
@@ -116,7 +121,7 @@ namespace needleplan
         }
         /** \brief The target-order search: "auto" (the default: exhaustive up to 5 targets,
             branch and bound up to 8, beam beyond), "exhaustive", "branch_and_bound" or "beam".
-            An unknown name is refused with an error and leaves the setting as it was. */
+            An unknown name is refused (std::invalid_argument) and leaves the setting as it was. */
         void setOrderSearch(const std::string &name);
         /** \brief The target-order search's name. */
         std::string getOrderSearch() const;
@@ -201,10 +206,22 @@ namespace needleplan
         {
             return bestDamage_.load();
         }
+        /** \brief The best plan's cost under the problem's objective (+infinity if none yet):
+            its tissue damage, as the search goes, under a TissueDamageObjective; under any other
+            objective its path's cost, known when solve() returns. Safe to read at any time. */
+        double getBestCost() const
+        {
+            return bestCost_.load();
+        }
 
     private:
         /** Builds the search from the problem definition; false (with an OMPL error) if unusable. */
         bool prepare(ompl::base::PlannerStatus &failure);
+        /** False, with \e failure INVALID_START or INVALID_GOAL and an error, if there is no
+            port, a start state (the ports without a region) or a target lies outside the space's
+            bounds, or a target is not deeper than the port region's plane. */
+        bool validPlaces(const NeedleStateSpace &space, const std::vector<Eigen::Vector3d> &targets,
+                         const std::vector<Eigen::Vector3d> &ports, ompl::base::PlannerStatus &failure) const;
         /** True if the search was built for another goal or other ports than the problem's now. */
         bool problemChanged() const;
         /** The candidate ports of the problem as it is now. */
@@ -238,6 +255,9 @@ namespace needleplan
         std::optional<InsertionChain> refined_;  // the grid optimum refined, once
         Plan plan_;
         std::atomic<double> bestDamage_;
+        std::atomic<double> bestCost_;
+        /** The objective's cost is the tissue damage (a TissueDamageObjective). */
+        std::atomic<bool> costIsDamage_{true};
         std::atomic<std::size_t> portsSearched_{0}, portCount_{0};
         std::vector<Eigen::Vector3d> searchedTargets_, searchedPorts_;  // what the search was built for
         std::vector<ompl::base::State *> treeStates_;

@@ -59,7 +59,8 @@ namespace needleplan
         /** \brief The most targets a state records. */
         static constexpr std::size_t kMaxTargets = 32;
 
-        /** \brief A needle with radius of curvature \e radius (> 0); \e dutyCycled allows every
+        /** \brief A needle with radius of curvature \e radius (limit::kMinRadius to
+            limit::kMaxMagnitude, as a problem file's; otherwise ompl::Exception); \e dutyCycled allows every
             radius >= \e radius. */
         explicit NeedleStateSpace(double radius = 1.0, bool dutyCycled = false);
 
