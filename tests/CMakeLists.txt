@@ -33,7 +33,7 @@ endfunction()
 needleplan_test(test_geometry geometry/ArcTest.cpp geometry/FirstArcFamilyTest.cpp geometry/TurningPointTest.cpp
   geometry/ReachabilityToriTest.cpp
   geometry/SteeringTest.cpp geometry/CsPathTest.cpp geometry/LateralReachTest.cpp
-  geometry/LengthBudgetTest.cpp)
+  geometry/LengthBudgetTest.cpp geometry/TriangleMeshTest.cpp)
 needleplan_test(test_search search/PaperExamplesTest.cpp search/SearchTest.cpp search/ObstaclesTest.cpp
   search/TreeOfArcsTest.cpp search/ClinicalLimitsTest.cpp search/OrderSearchTest.cpp
   search/IntermediateTurnsTest.cpp search/BranchAndBoundTest.cpp search/BoundedCurvatureTest.cpp

@@ -13,10 +13,32 @@ namespace needleplan
 {
     namespace
     {
+        /** The point nearest \e p on the edges of triangle abc: for a flat one, whose interior
+            has no point its edges lack. */
+        Eigen::Vector3d closestOnEdges(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                       const Eigen::Vector3d &c)
+        {
+            Eigen::Vector3d best = a;
+            for (const auto &[from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+            {
+                const Eigen::Vector3d edge = to - from;
+                const double squared = edge.squaredNorm();
+                const double t = squared > 0.0 ? std::clamp((p - from).dot(edge) / squared, 0.0, 1.0) : 0.0;
+                const Eigen::Vector3d q = from + t * edge;
+                if ((q - p).squaredNorm() < (best - p).squaredNorm())
+                    best = q;
+            }
+            return best;
+        }
+
         /** The point of triangle abc nearest \e p (Ericson, Real-Time Collision Detection 5.1.5). */
         Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
                                           const Eigen::Vector3d &c)
         {
+            // Ericson's divisions are by the squared edges and the squared area: a triangle with
+            // two vertices at one point (segmentations have them) would divide 0 by 0.
+            if (a == b || b == c || c == a)
+                return closestOnEdges(p, a, b, c);
             const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
             const double d1 = ab.dot(ap), d2 = ac.dot(ap);
             if (d1 <= 0.0 && d2 <= 0.0)
@@ -39,20 +61,8 @@ namespace needleplan
             if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
                 return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
             const double denominator = va + vb + vc;
-            if (!(denominator > 0.0))  // a degenerate (flat) triangle: the nearest of its edges
-            {
-                Eigen::Vector3d best = a;
-                for (const auto &[from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
-                {
-                    const Eigen::Vector3d edge = to - from;
-                    const double squared = edge.squaredNorm();
-                    const double t = squared > 0.0 ? std::clamp((p - from).dot(edge) / squared, 0.0, 1.0) : 0.0;
-                    const Eigen::Vector3d q = from + t * edge;
-                    if ((q - p).squaredNorm() < (best - p).squaredNorm())
-                        best = q;
-                }
-                return best;
-            }
+            if (!(denominator > 0.0))  // a flat triangle
+                return closestOnEdges(p, a, b, c);
             return a + (vb / denominator) * ab + (vc / denominator) * ac;
         }
     }  // namespace
