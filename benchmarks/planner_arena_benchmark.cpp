@@ -393,9 +393,10 @@ namespace
             std::ofstream(planDir / file) << planToJson(plan);
             return;
         }
-        // The baselines' control paths are helices between dense states, which no single needle
+        // The control baselines' paths are helices between dense states, which no single needle
         // motion joins: OMPL's path check refuses them and its length only approximates the
-        // damage, so the runner records whether every target was reached and the exact damage.
+        // damage, so the runner records, for every baseline alike, whether every target was
+        // reached and the exact damage (the geometric RRT's path passes OMPL's check as well).
         const auto &baseline = dynamic_cast<const SequentialTargetsPlanner &>(*planner);
         const bool all = baseline.getTargetsReached() == problem.targets.size();
         run["tissue damage REAL"] = all ? fullPrecision(baseline.getTissueDamage()) : "";

@@ -125,6 +125,7 @@ namespace needleplan
     {
         ob::Planner::clear();
         branches_.clear();
+        controlBranches_.clear();
         branchTargets_.clear();
         branchFrom_.clear();
         reached_ = 0;
@@ -221,7 +222,8 @@ namespace needleplan
             return false;
         const ob::PathPtr path = stagePdef->getSolutionPath();
         og::PathGeometric states(si_);
-        if (auto *controls = dynamic_cast<oc::PathControl *>(path.get()))
+        auto *controls = dynamic_cast<oc::PathControl *>(path.get());
+        if (controls != nullptr)
         {
             oc::PathControl dense(*controls);
             dense.interpolate();  // every propagation step: the channel's states
@@ -247,6 +249,7 @@ namespace needleplan
         damage_ = damage_ + insertedLength(*path);
         turns_ += spinsOf(*path) + (branches_.empty() ? 0 : 1);
         branches_.push_back(states);
+        controlBranches_.push_back(controls != nullptr ? 1 : 0);
         branchTargets_.push_back(target);
         branchFrom_.push_back(from);
         reached_ |= std::uint32_t(1) << unsigned(target);
@@ -295,6 +298,31 @@ namespace needleplan
         return spins;
     }
 
+    void SequentialTargetsPlanner::appendRetraction(og::PathGeometric &motion, std::size_t branch, std::size_t from,
+                                                    std::size_t to) const
+    {
+        // A geometric planner's edge is a spin, then an insertion from the spun pose: going back
+        // is a retraction to that pose, then the spin undone, two motions with the pose between
+        // them. (A control planner's states are steps of a screw, spinning while inserting.)
+        const og::PathGeometric &states = branches_[branch];
+        const auto &space = *si_->getStateSpace()->as<NeedleStateSpace>();
+        ob::ScopedState<> spun(si_);
+        for (std::size_t i = from + 1; i-- > to;)
+        {
+            const ob::State *state = states.getState(unsigned(i));
+            if (i < from && !controlBranches_[branch])
+            {
+                TipFrame frame = NeedleStateSpace::getTipFrame(state);
+                const Eigen::Vector3d next = NeedleStateSpace::getTipFrame(states.getState(unsigned(i + 1))).position();
+                frame.spin(steerTowards(frame, next, space.getRadius(), space.isDutyCycled()).spin);
+                si_->copyState(spun.get(), state);
+                NeedleStateSpace::setTipFrame(spun.get(), frame);
+                motion.append(spun.get());
+            }
+            motion.append(state);
+        }
+    }
+
     og::PathGeometric SequentialTargetsPlanner::wholeMotion() const
     {
         // Each branch after the first begins with a retraction from the last tip back along
@@ -310,14 +338,12 @@ namespace needleplan
                 // Up the chain of branches from the tip until the one the new branch starts on.
                 while (on != target && on >= 0)
                 {
-                    for (std::size_t i = at + 1; i-- > 0;)
-                        motion.append(branches_[std::size_t(on)].getState(unsigned(i)));
+                    appendRetraction(motion, std::size_t(on), at, 0);
                     at = branchFrom_[std::size_t(on)].second;
                     on = branchFrom_[std::size_t(on)].first;
                 }
                 if (on >= 0)
-                    for (std::size_t i = at + 1; i-- > index;)
-                        motion.append(branches_[std::size_t(on)].getState(unsigned(i)));
+                    appendRetraction(motion, std::size_t(on), at, index);
             }
             for (unsigned i = 0; i < branches_[b].getStateCount(); ++i)
                 motion.append(branches_[b].getState(i));

@@ -5,17 +5,22 @@
 // with the lengths of the tip path.
 #include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/planners/SequentialTargetsPlanner.h"
+#include "needleplan/statespaces/ArcMotionValidator.h"
 #include "needleplan/statespaces/NeedleControlSpace.h"
 #include "needleplan/statespaces/NeedleStatePropagator.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 #include "support/OmplSetup.h"
+#include "support/PathReplay.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/control/planners/est/EST.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/util/RandomNumbers.h>
 
 using namespace needleplan;
@@ -78,4 +83,59 @@ TEST(SequentialTargetsPlanner, ExtendsAStockControlPlannerToTwoTargetsThroughOne
     EXPECT_LE(planner.getTissueDamage(), tipPath * 1.01);
     EXPECT_GT(planner.getTurns(), 0u);
     EXPECT_TRUE(pdef->hasExactSolution());
+}
+
+TEST(SequentialTargetsPlanner, AGeometricPlannersWholeMotionIsNeedleMotionsAndItsLengthTheDamage)
+{
+    // geometric::RRT on the needle's arc steering: each retraction back to where a branch grew
+    // is a retraction along each edge, then its spin undone, so the whole motion passes the
+    // arc motion validator, its length is the damage, and it replays as needle motions.
+    testing_support::quietOmpl();
+    ompl::RNG::setSeed(5);
+    auto space =
+        testing_support::needleSpace(1.5, false, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker([](const ob::State *) { return true; });
+    si->setMotionValidator(std::make_shared<ArcMotionValidator>(si));
+    si->setup();
+    const std::vector<Eigen::Vector3d> targets{{0.2, 0.1, 0.9}, {0.05, 0.25, 1.1}, {-0.2, 0.0, 0.7}};
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> port(space);
+    NeedleStateSpace::setTipFrame(
+        port.get(), TipFrame(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+    pdef->addStartState(port);
+    pdef->setGoal(std::make_shared<MultiTargetGoal>(si, targets, 0.05));
+    SequentialTargetsPlanner planner(
+        si,
+        [](const ob::SpaceInformationPtr &inner) {
+            auto rrt = std::make_shared<og::RRT>(inner);
+            rrt->setRange(0.4);
+            rrt->setGoalBias(0.1);
+            return rrt;
+        },
+        "sequential RRT");
+    planner.setProblemDefinition(pdef);
+    planner.setup();
+    ASSERT_EQ(planner.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_EQ(planner.getTargetsReached(), 3u);
+    auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    EXPECT_TRUE(path->check());
+    EXPECT_NEAR(path->length(), planner.getTissueDamage(), 1e-9 * planner.getTissueDamage());
+
+    std::vector<testing_support::Pose> poses;
+    for (const ob::State *state : path->getStates())
+    {
+        const TipFrame frame = NeedleStateSpace::getTipFrame(state);
+        poses.push_back({frame.position(), frame.heading(), frame.bevel()});
+    }
+    // The replay checks the motions (its targets are exact; these are met within 0.05).
+    const testing_support::PathReport report =
+        testing_support::replayPath(poses, 1.5, {}, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
+    EXPECT_TRUE(report.ok) << report.failures;
+    EXPECT_NEAR(report.inserted, planner.getTissueDamage(), 1e-9 * planner.getTissueDamage());
+    for (const Eigen::Vector3d &target : targets)
+        EXPECT_TRUE(std::any_of(poses.begin(), poses.end(), [&target](const testing_support::Pose &pose) {
+            return (pose.p - target).norm() <= 0.05 + 1e-12;
+        })) << target.transpose();
+    EXPECT_TRUE(pdef->getGoal()->isSatisfied(path->getStates().back()));
 }

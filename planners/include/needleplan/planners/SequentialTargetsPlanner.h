@@ -25,7 +25,10 @@ namespace needleplan
         state space: a control planner (control::RRT, SST, KPIECE1, EST, PDST) on a
         control::SpaceInformation with the needle's control space, a geometric one
         (geometric::RRT with the needle's arc steering) on the geometric one. The answer is a
-        PathGeometric of tip states in every case, so OMPL's geometric Benchmark runs it. Each
+        PathGeometric of tip states in every case, so OMPL's geometric Benchmark runs it: with a
+        geometric inner planner the needle's motions (each way back a retraction, then the spin
+        undone), so it passes check() and its length() is the damage; with a control one the
+        propagator's screw steps, which are no geometric primitive (use getTissueDamage()). Each
         stage gets the time left, or at most stage_time seconds when that parameter is > 0 (for
         planners like SST that use all the time they get). Targets count as reached within the
         goal's tolerance. */
@@ -109,11 +112,16 @@ namespace needleplan
         double insertedLength(const ompl::base::Path &path) const;
         std::size_t spinsOf(const ompl::base::Path &path) const;
         ompl::geometric::PathGeometric wholeMotion() const;
+        /** Appends to \e motion the retraction along branch \e branch from its state \e from
+            back to its state \e to, each state on the way included. */
+        void appendRetraction(ompl::geometric::PathGeometric &motion, std::size_t branch, std::size_t from,
+                              std::size_t to) const;
 
         InnerAllocator inner_;
         double stageTime_{0.0};
         unsigned treeStarts_{64};
         std::vector<ompl::geometric::PathGeometric> branches_;
+        std::vector<char> controlBranches_;  // by branch: found by a control planner (screw motions)
         std::vector<int> branchTargets_;
         std::vector<std::pair<int, std::size_t>> branchFrom_;  // (branch, state index); (-1, port) for the first
         std::uint32_t reached_{0};                 // the targets reached so far, as NeedleStateSpace records them

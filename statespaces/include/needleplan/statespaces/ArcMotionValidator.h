@@ -24,7 +24,9 @@ namespace needleplan
         with s2's heading, or a spin or retraction that ends in s2's pose) and s2 records exactly
         the targets s1 had plus those at s2's position. So a planner that adds a sampled state
         the needle cannot arrive at has that motion refused, while states it gets from
-        interpolate() always pass, and a path simplifier can never drop a target from a path:
+        interpolate() pass wherever the connection turns at most half a circle (beyond, towards
+        a point behind the tip, they are refused as the whole connection is), and a path
+        simplifier can never drop a target from a path:
         every path OMPL's planners and simplifiers build is executable and keeps its targets.
         MultiTargetInsertionPlanner installs one (with the default arc check) on a
         SpaceInformation that has OMPL's DiscreteMotionValidator, and uses its ArcValidator for

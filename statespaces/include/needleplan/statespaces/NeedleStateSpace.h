@@ -69,7 +69,7 @@ namespace needleplan
         {
             return radius_;
         }
-        /** \brief Sets R (> 0). */
+        /** \brief Sets R (limit::kMinRadius to limit::kMaxMagnitude; otherwise ompl::Exception). */
         void setRadius(double radius);
         /** \brief Whether duty-cycled spinning makes radii above R available. */
         bool isDutyCycled() const
