@@ -17,6 +17,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace ob = ompl::base;
 namespace oc = ompl::control;
@@ -32,6 +33,9 @@ namespace needleplan
             out << std::setprecision(17) << value;
             return out.str();
         }
+
+        /** Most channel states offered as starts: beyond, a stage's start set is a typo's. */
+        constexpr unsigned kMaxTreeStarts = 100000;
 
         /** A stage's goal: a state that has reached a target the stage's starts had not. Its
             samples are tip states at those targets (in turn, random orientations). */
@@ -111,7 +115,7 @@ namespace needleplan
         declareParam<double>("stage_time", this, &SequentialTargetsPlanner::setStageTime,
                              &SequentialTargetsPlanner::getStageTime, "0.:1.:10000.");
         declareParam<unsigned>("tree_starts", this, &SequentialTargetsPlanner::setTreeStarts,
-                               &SequentialTargetsPlanner::getTreeStarts, "1:100000");
+                               &SequentialTargetsPlanner::getTreeStarts, "1:" + std::to_string(kMaxTreeStarts));
         addPlannerProgressProperty("targets reached INTEGER", [this] { return std::to_string(getTargetsReached()); });
         addPlannerProgressProperty("tissue damage so far REAL", [this] { return fullPrecision(getTissueDamage()); });
         // OMPL's name for the best solution's cost: the damage once every target is reached.
@@ -119,6 +123,21 @@ namespace needleplan
             const bool all = targetsWanted_.load() > 0 && getTargetsReached() == targetsWanted_.load();
             return fullPrecision(all ? getTissueDamage() : std::numeric_limits<double>::infinity());
         });
+    }
+
+    void SequentialTargetsPlanner::setStageTime(double seconds)
+    {
+        if (!(seconds >= 0.0) || !std::isfinite(seconds))
+            throw std::invalid_argument(getName() + ": stage_time must be a finite number >= 0");
+        stageTime_ = seconds;
+    }
+
+    void SequentialTargetsPlanner::setTreeStarts(unsigned count)
+    {
+        if (count < 1 || count > kMaxTreeStarts)
+            throw std::invalid_argument(getName() + ": tree_starts must be between 1 and " +
+                                        std::to_string(kMaxTreeStarts));
+        treeStarts_ = count;
     }
 
     void SequentialTargetsPlanner::clear()

@@ -139,3 +139,21 @@ TEST(SequentialTargetsPlanner, AGeometricPlannersWholeMotionIsNeedleMotionsAndIt
         })) << target.transpose();
     EXPECT_TRUE(pdef->getGoal()->isSatisfied(path->getStates().back()));
 }
+
+TEST(SequentialTargetsPlanner, SetParamRefusesValuesOutsideTheRanges)
+{
+    testing_support::quietOmpl();
+    auto space =
+        testing_support::needleSpace(1.5, false, Eigen::Vector3d(-0.6, -0.6, 0.0), Eigen::Vector3d(0.6, 0.6, 1.5));
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    SequentialTargetsPlanner planner(
+        si, [](const ob::SpaceInformationPtr &inner) { return std::make_shared<og::RRT>(inner); }, "sequential RRT");
+    ob::ParamSet &params = planner.params();
+    EXPECT_TRUE(params.setParam("tree_starts", "8"));
+    EXPECT_TRUE(params.setParam("stage_time", "2.5"));
+    for (const char *bad : {"0", "-1", "100001"})
+        EXPECT_FALSE(params.setParam("tree_starts", bad)) << bad;
+    EXPECT_FALSE(params.setParam("stage_time", "-1"));
+    EXPECT_EQ(planner.getTreeStarts(), 8u);
+    EXPECT_EQ(planner.getStageTime(), 2.5);
+}

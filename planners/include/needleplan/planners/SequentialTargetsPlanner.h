@@ -47,21 +47,17 @@ namespace needleplan
         using ompl::base::Planner::solve;
         void clear() override;
 
-        /** \brief Most seconds per stage (0: no limit of its own). */
-        void setStageTime(double seconds)
-        {
-            stageTime_ = seconds;
-        }
+        /** \brief Most seconds per stage (0: no limit of its own; a negative or non-finite value
+            is refused with std::invalid_argument, so that setParam() returns false). */
+        void setStageTime(double seconds);
         /** \brief Most seconds per stage. */
         double getStageTime() const
         {
             return stageTime_;
         }
-        /** \brief Most states of the insertion offered as starts to a later stage (>= 1). */
-        void setTreeStarts(unsigned count)
-        {
-            treeStarts_ = count < 1 ? 1 : count;
-        }
+        /** \brief Most states of the insertion offered as starts to a later stage (1 to 100000;
+            others are refused with std::invalid_argument). */
+        void setTreeStarts(unsigned count);
         /** \brief Most states of the insertion offered as starts. */
         unsigned getTreeStarts() const
         {
