@@ -17,6 +17,12 @@ namespace needleplan
         constexpr double kCoefficientTolerance = 1e-13;
         /** Angular tolerance (radians) for a root at the very end of the arc. */
         constexpr double kEndTolerance = 1e-12;
+        /** Below this |B0| / K^2 (a target near the arc's own circle) the closed form's A0 and
+            B0 have cancelled to a relative error above 1e-13, which its roots magnify (to 1e-5
+            in s where the new arc is 1e-4 of a turn): there they are polished on g itself. */
+        constexpr double kIllConditioned = 1e-3;
+        /** The round-off of A0 and B0, relative to K^2 (a few ulps of their terms). */
+        constexpr double kCoefficientRoundOff = 1e-15;
 
         /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
             at both ends); returns a negative value otherwise. */
@@ -194,6 +200,51 @@ namespace needleplan
                 return {rho, a0, b0, k * k};
             }
 
+            /** The root of g in [\e lo, \e hi], where g changes sign, by bisection to the
+                last bit. */
+            double bisectedRoot(const Arc &arc, double lo, double hi, const Eigen::Vector3d &target)
+            {
+                const bool negativeBelow = turningFunction(arc, lo, target) < 0.0;
+                for (int k = 0; k < 200; ++k)
+                {
+                    const double mid = 0.5 * (lo + hi);
+                    if (!(mid > lo && mid < hi))
+                        break;
+                    const double g = turningFunction(arc, mid, target);
+                    if (g == 0.0)
+                        return mid;
+                    ((g < 0.0) == negativeBelow ? lo : hi) = mid;
+                }
+                return 0.5 * (lo + hi);
+            }
+
+            /** \e roots' two roots on the circle found again on g itself, kept as psi -+ delta,
+                and without the screen, whose directions came from the closed form. The roots are
+                psi -+ delta exactly, and delta is off by less than sqrt(2 \e tolerance) from the
+                closed form's round-off, so each is bracketed on its side of psi and bisected.
+                Where one is not bracketed (no sign change: a double root, or none) the closed
+                form's stand, or, where A0 / B0 lay beyond 1 (\e beyondOne), none: false. */
+            bool polish(const Arc &arc, const Eigen::Vector3d &target, CircleRoots &roots, double tolerance,
+                        bool beyondOne)
+            {
+                const double psi = std::atan2(roots.y, roots.x), delta = std::acos(roots.c);
+                const double width = std::min(delta + std::sqrt(2.0 * tolerance), kPi);
+                const double below = turningFunction(arc, psi - width, target);
+                const double middle = turningFunction(arc, psi, target);
+                const double above = turningFunction(arc, psi + width, target);
+                roots.screen = false;
+                roots.psi = psi;
+                roots.delta = delta;
+                if (!((below < 0.0) != (middle < 0.0) && (above < 0.0) != (middle < 0.0) && middle != 0.0))
+                    return !beyondOne;
+                const double first = bisectedRoot(arc, psi - width, psi, target);
+                const double second = bisectedRoot(arc, psi, psi + width, target);
+                roots.psi = 0.5 * (first + second);
+                roots.delta = 0.5 * (second - first);
+                roots.sd = std::sin(roots.delta);
+                return true;
+            }
+
             /** candidates()' first part, all that does not depend on the arc's angle. */
             CircleRoots circleRoots(const Arc &arc, const Eigen::Vector3d &target, bool screen, bool filter,
                                     bool forwardOnly)
@@ -230,7 +281,13 @@ namespace needleplan
                 if (screen && std::abs(a0) > 1.01 * std::abs(b0))
                     return roots;
                 const double cosU = a0 / b0;
-                if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
+                // Near the circle A0 and B0 carry a round-off of about 1e-15 K^2 each, so A0 / B0
+                // may pass 1 by that over |B0| where two close roots exist: they are sought there.
+                const bool illConditioned = std::abs(b0) < kIllConditioned * scale;
+                const double tolerance =
+                    illConditioned ? std::max(kCoefficientTolerance, kCoefficientRoundOff * scale / std::abs(b0))
+                                   : kCoefficientTolerance;
+                if (std::abs(cosU) > 1.0 + tolerance)
                     return roots;
                 const double c = std::clamp(cosU, -1.0, 1.0);
                 const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));  // sin(delta)
@@ -248,9 +305,12 @@ namespace needleplan
                     roots.cosRoot = {x * c + y * sd, x * c - y * sd};
                     roots.sinRoot = {y * c - x * sd, y * c + x * sd};
                 }
+                if (illConditioned &&
+                    !polish(arc, target, roots, tolerance, std::abs(cosU) > 1.0 + kCoefficientTolerance))
+                    return CircleRoots{};
                 roots.backward =
                     forwardOnly &&
-                    surelyBackward(sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);
+                    surelyBackward(roots.sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);
                 return roots;
             }
         }  // namespace
@@ -402,8 +462,8 @@ namespace needleplan
             const double y = rel.dot(arc.e2);
             const ClosedForm form = closedForm(arc.radius, rel, x, y);
             const double rho = form.rho, a0 = form.a0, b0 = form.b0, scale = form.scale;
-            if (std::abs(b0) <= kCoefficientTolerance * scale)
-                return -1;  // the ends of an arc on the target's own circle
+            if (std::abs(b0) < kIllConditioned * scale)
+                return -1;  // near the target's own circle: its roots are polished (circleRoots)
             const double cosU = a0 / b0;
             if (std::abs(cosU) > 1.0 + kCoefficientTolerance)
                 return 0;
