@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace needleplan
 {
@@ -156,6 +157,31 @@ namespace needleplan
 
         /** assimp 5.2's PLY reader never returns on a header without end_header. It takes a file
             for PLY by its extension or by "ply" in any case at its start (as "PLY" too). */
+        /** Every element a PLY header declares takes a byte at least, in text or binary:
+            assimp would read a header's count of two billion from a file of a few hundred bytes
+            for minutes and gigabytes. */
+        void requireRoomForElements(const std::string &path, const std::string &header, std::size_t headerBytes)
+        {
+            std::error_code ec;
+            const std::uintmax_t size = std::filesystem::file_size(path, ec);
+            const std::uintmax_t body = ec || size < headerBytes ? 0 : size - headerBytes;
+            std::istringstream lines(header);
+            std::string line;
+            double declared = 0.0;
+            while (std::getline(lines, line))
+            {
+                std::istringstream words(line);
+                std::string keyword, name;
+                double count = 0.0;
+                if (words >> keyword >> name >> count && keyword == "element")
+                    declared += count;
+            }
+            if (declared > double(body))
+                throw MeshError("mesh file '" + path + "': cannot be read: its PLY header declares " +
+                                std::to_string((unsigned long long)declared) + " elements, more than the " +
+                                std::to_string(body) + " bytes after it can hold");
+        }
+
         void requireCompletePlyHeader(const std::string &path)
         {
             std::ifstream in(path, std::ios::binary);
@@ -166,8 +192,11 @@ namespace needleplan
             const std::size_t start = header.find_first_not_of(" \t\r\n");
             const bool ply = lowerCase(std::filesystem::path(path).extension().string()) == ".ply" ||
                              (start != std::string::npos && header.compare(start, 3, "ply") == 0);
-            if (ply && header.find("end_header") == std::string::npos)
+            const std::size_t end = header.find("end_header");
+            if (ply && end == std::string::npos)
                 throw MeshError("mesh file '" + path + "': cannot be read: a PLY header without end_header");
+            if (ply)
+                requireRoomForElements(path, header.substr(0, end), end);
         }
 
         /** The file's own data, before assimp's post-processing, which crashes on some broken

@@ -400,9 +400,10 @@ TEST(MeshObstacle, BadInputsNameTheField)
 
 TEST(MeshObstacle, BrokenFilesAreOneLineErrorsAsShellsAndSolids)
 {
-    // assimp crashes on the first two, never returns on the third and fourth ("PLY"), and its post-processing drops
-    // the NaN vertex of the fifth and invents a vertex for the sixth's index: the reader checks
-    // the file's own data first.
+    // assimp crashes on the first two, never returns on the third and fourth ("PLY"), reads the
+    // seventh's two billion vertices from a file of 300 bytes for minutes and gigabytes, and its
+    // post-processing drops the NaN vertex of the fifth and invents a vertex for the sixth's
+    // index: the reader checks the file's own data first.
     const std::vector<std::pair<std::string, std::string>> broken = {
         {"broken_truncated_binary.ply", "cannot be read: "},
         {"broken_truncated_ascii.ply", "cannot be read: a face without vertices"},
@@ -410,6 +411,8 @@ TEST(MeshObstacle, BrokenFilesAreOneLineErrorsAsShellsAndSolids)
         {"broken_header_upper_case.ply", "cannot be read: a PLY header without end_header"},
         {"broken_nan_vertex.obj", "has a non-finite vertex"},
         {"broken_index_out_of_range.ply", "cannot be read: "},
+        {"broken_huge_element_count.ply", "cannot be read: its PLY header declares 2000000012 elements, more than "
+                                          "the 203 bytes after it can hold"},
     };
     for (const auto &[name, why] : broken)
         for (const std::string surface : {"solid", "shell"})
