@@ -180,8 +180,12 @@ namespace
         const std::pair<const char *, const std::string *> files[] = {
             {"--output", &o.planPath}, {"--map", &o.mapPath}, {"--path", &o.pathPath}, {"--slicer", &o.slicerDir}};
         for (const auto &[option, file] : files)
+        {
             if (file->rfind("--", 0) == 0)
                 throw po::error(std::string(option) + " needs a file name, not the option '" + *file + "'");
+            if (vm.count(option + 2) && file->empty())
+                throw po::error(std::string(option) + " needs a name, not an empty one");
+        }
         return o;
     }
 
@@ -282,7 +286,7 @@ namespace
             std::ofstream map(o.mapPath);
             const bool placed = !isIdentityFrame(problem.portFrame);  // a template's maps are in (u, v)
             solution.search.maps.writeCsv(map, placed ? "u" : "x", placed ? "v" : "y");
-            if (!map)
+            if (!map.flush())  // a short file is only buffered until here
                 throw std::runtime_error(o.mapPath + ": cannot write the damage map");
         }
         if (!o.pathPath.empty())
@@ -290,7 +294,7 @@ namespace
             std::ofstream path(o.pathPath);
             // Several punctures: the first one's path (docs/format.md, "Plan").
             writePathCsv(path, solution.plan.punctures > 1 ? solution.plan.puncturePlans.front() : solution.plan);
-            if (!path)
+            if (!path.flush())
                 throw std::runtime_error(o.pathPath + ": cannot write the tip path");
         }
         if (!o.slicerDir.empty() && solution.plan.feasible)

@@ -119,7 +119,8 @@ namespace needleplan
     {
         const std::string text = planToJson(plan);
         std::ofstream out(path);
-        if (!out || !(out << text))
+        // A short plan is only buffered until the flush: a full disk shows there.
+        if (!out || !(out << text) || !out.flush())
             throw std::runtime_error(path + ": cannot write the plan file");
     }
 }  // namespace needleplan

@@ -707,18 +707,42 @@ namespace
 
     INSTANTIATE_TEST_SUITE_P(
         Cli, UsageError,
-        ::testing::Values(UsageCase{"NoArguments", {}, "usage: needleplan plan"},
-                          UsageCase{"UnknownCommand", {"solve", "{problem}"}, "unknown command 'solve'"},
-                          UsageCase{"MissingProblemPath", {"plan"}, "problem file"},
-                          UsageCase{"NonexistentProblemFile", {"plan", "{missing}"}, "{missing}"},
-                          UsageCase{"NegativeThreads", {"plan", "{problem}", "--threads", "-1"}, "--threads"},
-                          UsageCase{"NonNumericThreads", {"plan", "{problem}", "--threads", "abc"}, "--threads"},
-                          UsageCase{"ParetoTooHigh", {"plan", "{problem}", "--pareto", "4"}, "--pareto"},
-                          UsageCase{"ParetoNotANumber", {"plan", "{problem}", "--pareto", "all"}, "pareto"},
-                          UsageCase{"AnOptionForTheOutputFile",
-                                    {"plan", "{problem}", "-o", "--quiet"},
-                                    "--output needs a file name, not the option '--quiet'"}),
+        ::testing::Values(
+            UsageCase{"NoArguments", {}, "usage: needleplan plan"},
+            UsageCase{"UnknownCommand", {"solve", "{problem}"}, "unknown command 'solve'"},
+            UsageCase{"MissingProblemPath", {"plan"}, "problem file"},
+            UsageCase{"NonexistentProblemFile", {"plan", "{missing}"}, "{missing}"},
+            UsageCase{"NegativeThreads", {"plan", "{problem}", "--threads", "-1"}, "--threads"},
+            UsageCase{"NonNumericThreads", {"plan", "{problem}", "--threads", "abc"}, "--threads"},
+            UsageCase{"ParetoTooHigh", {"plan", "{problem}", "--pareto", "4"}, "--pareto"},
+            UsageCase{"ParetoNotANumber", {"plan", "{problem}", "--pareto", "all"}, "pareto"},
+            UsageCase{"AnOptionForTheOutputFile",
+                      {"plan", "{problem}", "-o", "--quiet"},
+                      "--output needs a file name, not the option '--quiet'"},
+            UsageCase{"AnEmptyOutputFile", {"plan", "{problem}", "-o", ""}, "--output needs a name, not an empty one"},
+            UsageCase{"AnEmptyMapFile", {"plan", "{problem}", "--map", ""}, "--map needs a name, not an empty one"},
+            UsageCase{"AnEmptySlicerDirectory",
+                      {"plan", "{problem}", "--slicer", ""},
+                      "--slicer needs a name, not an empty one"}),
         [](const ::testing::TestParamInfo<UsageCase> &info) { return info.param.name; });
+
+    TEST(CliOutput, AFullDiskIsAnErrorForEveryOutputFileEvenAShortOne)
+    {
+        // /dev/full takes the open and refuses the write: a short file fails only at its flush.
+        if (!fs::exists("/dev/full"))
+            GTEST_SKIP() << "no /dev/full";
+        const std::string problem = writeProblem(example1Small()).string();
+        for (const auto &[option, what] :
+             std::vector<std::pair<std::string, std::string>>{{"-o", "cannot write the plan file"},
+                                                              {"--map", "cannot write the damage map"},
+                                                              {"--path", "cannot write the tip path"}})
+        {
+            const CliRun run = runCli({"plan", problem, option, "/dev/full", "--quiet"});
+            EXPECT_EQ(run.exitCode, 1) << option << "\n" << describe(run);
+            EXPECT_NE(run.err.find("/dev/full: " + what), std::string::npos) << option << "\n" << describe(run);
+            EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << option << "\n" << describe(run);
+        }
+    }
 
     TEST(CliUsage, EachRowOfTheParetoTableIsCheckedAgainstTheWorkLimitBeforeAnyIsSolved)
     {
