@@ -193,6 +193,10 @@ namespace needleplan::detail
 
     json parseStrictJson(const std::string &text)
     {
+        // nlohmann's lexer takes a NUL byte for the end of the input: what follows would be
+        // dropped unread.
+        if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+            throw StrictJsonError("malformed JSON: a NUL byte at offset " + std::to_string(nul));
         json document;
         DocumentReader reader(document);
         json::sax_parse(text, &reader);

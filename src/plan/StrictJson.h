@@ -25,7 +25,8 @@ namespace needleplan::detail
         appears twice in one object is refused (json::parse would keep the last), and a syntax
         error or a number beyond the double range names the field where it struck ("field 'a.b':
         appears twice in the same object", "field 'x[2]': must be a finite number (...)",
-        "malformed JSON at 'a': ..."). Throws StrictJsonError. */
+        "malformed JSON at 'a': ..."), and so is a NUL byte, which would end nlohmann's input
+        ("malformed JSON: a NUL byte at offset N"). Throws StrictJsonError. */
     nlohmann::json parseStrictJson(const std::string &text);
 }  // namespace needleplan::detail
 

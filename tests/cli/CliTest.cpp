@@ -413,6 +413,9 @@ namespace
             // Found by the fuzzer: a key holding a newline, in a syntax error's path.
             {"NewlineKeyInASyntaxError", R"({"\ne[[.2e[[{"4{")", "malformed JSON at '\\ne[[.2e[[{'"},
             {"NotJsonAtAll", "needle radius 1.5\n", "malformed JSON"},
+            // A NUL byte ended nlohmann's input: what followed was dropped unread.
+            {"GarbageAfterANulByte", p + std::string(1, '\0') + "this is not json {{{",
+             "malformed JSON: a NUL byte at offset " + std::to_string(p.size())},
             {"TopLevelNotAnObject", "[1.5, [[0.3, 0.65, 1.5]]]\n", "malformed JSON"},
 
             // Missing required fields.
@@ -519,15 +522,23 @@ namespace
              "field 'search.order_search'"},
             {"ExhaustiveNineTargets",
              valid()
-                 .set("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24]])")
+                 .set(
+                     "targets",
+                     R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24]])")
                  .set("search", R"({"rotation_samples": 12, "order_search": "exhaustive"})"),
              "field 'search.order_search'"},
             {"BranchAndBoundElevenTargets",
              valid()
-                 .set("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30]])")
+                 .set(
+                     "targets",
+                     R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30]])")
                  .set("search", R"({"rotation_samples": 12, "order_search": "branch_and_bound"})"),
              "field 'search.order_search'"},
-            {"SeventeenTargets", with("targets", R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30], [0.65, 0.64, 1.33], [0.70, 0.68, 1.36], [0.75, 0.72, 1.39], [0.80, 0.76, 1.42], [0.85, 0.80, 1.45], [0.90, 0.84, 1.48]])"), "field 'targets'"},
+            {"SeventeenTargets",
+             with(
+                 "targets",
+                 R"([[0.10, 0.20, 1.00], [0.15, 0.24, 1.03], [0.20, 0.28, 1.06], [0.25, 0.32, 1.09], [0.30, 0.36, 1.12], [0.35, 0.40, 1.15], [0.40, 0.44, 1.18], [0.45, 0.48, 1.21], [0.50, 0.52, 1.24], [0.55, 0.56, 1.27], [0.60, 0.60, 1.30], [0.65, 0.64, 1.33], [0.70, 0.68, 1.36], [0.75, 0.72, 1.39], [0.80, 0.76, 1.42], [0.85, 0.80, 1.45], [0.90, 0.84, 1.48]])"),
+             "field 'targets'"},
             {"IntermediateTurnsTooMany", with("search", R"({"rotation_samples": 12, "intermediate_turns": 4})"),
              "field 'search.intermediate_turns'"},
             {"IntermediateTurnsNegative", with("search", R"({"rotation_samples": 12, "intermediate_turns": -1})"),
