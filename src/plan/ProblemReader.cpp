@@ -282,10 +282,13 @@ namespace needleplan
             readPortCounts(f.at("grid"), p.ports);
         }
 
-        /** ports.u or ports.v: a non-zero direction. */
+        /** ports.u or ports.v: a non-zero direction, each coordinate within the magnitude every
+            number of a problem keeps (only its direction is used, so no later check sees it). */
         Eigen::Vector3d readAxis(const Field &f)
         {
             const Eigen::Vector3d axis = f.point();
+            for (std::size_t k = 0; k < 3; ++k)
+                detail::checkNumber(f.at(k).path(), axis[Eigen::Index(k)]);
             if (!(axis.stableNorm() > 0.0))
                 f.fail("must be a non-zero vector");
             return axis;

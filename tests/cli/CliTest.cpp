@@ -474,6 +474,11 @@ namespace
             {"TargetCoordinateString", with("targets", R"([[0.3, "0.65", 1.5]])"), "field 'targets[0]"},
             {"PortsZString", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": "0", "grid": [5, 5]})"),
              "field 'ports.z'"},
+            // A template's axes count only by their direction, yet their numbers are a file's too.
+            {"TemplateAxisBeyondTheMagnitude",
+             with("ports", R"({"origin": [0.5, 0.5, 0], "u": [1e308, 0, 0], "v": [0, 1, 0], "spacing": [0.1, 0.1],
+                              "grid": [3, 1]})"),
+             "field 'ports.u[0]': must be within +-1e+12, not 1e+308"},
             {"GridOfFloats", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [41.5, 41]})"),
              "field 'ports.grid[0]'"},
             {"GridWithOneEntry", with("ports", R"({"x": [0, 1], "y": [0, 1], "z": 0, "grid": [5]})"),
