@@ -98,6 +98,16 @@ namespace needleplan
         }
     }  // namespace
 
+    namespace
+    {
+        /** \e doc as the plan file holds it. A reason may quote a file's path, which on Linux
+            need not be UTF-8: such bytes become U+FFFD rather than an exception. */
+        std::string dumped(const json &doc)
+        {
+            return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+        }
+    }  // namespace
+
     std::string planToJson(const Plan &plan)
     {
         json doc;
@@ -105,14 +115,14 @@ namespace needleplan
         if (!plan.feasible)
         {
             doc["reason"] = plan.reason;
-            return doc.dump(2) + "\n";
+            return dumped(doc);
         }
         if (plan.punctures > 1)
-            return severalPunctures(plan).dump(2) + "\n";
+            return dumped(severalPunctures(plan));
         doc["radius"] = finite(plan.radius, "radius");
         writePuncture(doc, plan, plan.targetLabels);
         doc["punctures"] = plan.punctures;
-        return doc.dump(2) + "\n";
+        return dumped(doc);
     }
 
     void writePlanFile(const Plan &plan, const std::string &path)

@@ -164,6 +164,7 @@ namespace needleplan
         const ordered_json limitSection = limits(p.limits);
         if (!limitSection.empty())
             doc["limits"] = limitSection;
-        return doc.dump(2) + "\n";
+        // A mesh file's path need not be UTF-8 on Linux: such bytes become U+FFFD, not an exception.
+        return doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
     }
 }  // namespace needleplan

@@ -66,4 +66,9 @@ TEST(Plan, DocumentFollowsFormats)
     EXPECT_NEAR(doc["steps"][2]["angle_deg"].get<double>(), toDegrees(-2.0), 1e-7);
     const nlohmann::json none = nlohmann::json::parse(planToJson(Plan::infeasible("no arc reaches target 1.")));
     EXPECT_EQ(none, nlohmann::json({{"feasible", false}, {"reason", "no arc reaches target 1."}}));
+    // A reason quoting a path that is not UTF-8 (Linux allows it) still gives a valid document.
+    const nlohmann::json quoting = nlohmann::json::parse(planToJson(Plan::infeasible("in the mesh obstacle /tmp/bad\xff"
+                                                                                     "dir/slab.obj")));
+    EXPECT_EQ(quoting["reason"], "in the mesh obstacle /tmp/bad\xEF\xBF\xBD"
+                                 "dir/slab.obj");  // U+FFFD
 }
