@@ -62,8 +62,11 @@ namespace needleplan
 
     std::string slicer_files::obstacleFile(std::size_t k, const std::string &name)
     {
+        // The name's first characters only: a file name has at most 255 bytes, and the index
+        // already tells the obstacles apart.
+        constexpr std::size_t kMostNameCharacters = 64;
         std::string safe;
-        for (const char c : name)
+        for (const char c : name.substr(0, kMostNameCharacters))
             safe += std::isalnum((unsigned char)c) || c == '-' ? c : '_';
         return "obstacle_" + std::to_string(k) + (safe.empty() ? "" : "_" + safe) + ".ply";
     }

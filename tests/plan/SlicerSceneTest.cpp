@@ -138,3 +138,13 @@ TEST(SlicerScene, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
     EXPECT_EQ(channelCentreLines(plan).size(), problem.targets.size());
     EXPECT_DOUBLE_EQ(channelTubeRadius(problem), 0.635);
 }
+
+TEST(SlicerScene, AnObstaclesFileNameStaysShortAndSafeWhateverItsName)
+{
+    EXPECT_EQ(slicer_files::obstacleFile(2, "prostate gland"), "obstacle_2_prostate_gland.ply");
+    EXPECT_EQ(slicer_files::obstacleFile(1, ""), "obstacle_1.ply");
+    // A 300-character name would pass the 255 bytes a file name may have.
+    const std::string file = slicer_files::obstacleFile(3, std::string(300, 'n'));
+    EXPECT_EQ(file, "obstacle_3_" + std::string(64, 'n') + ".ply");
+    EXPECT_LE(file.size(), 255u);
+}

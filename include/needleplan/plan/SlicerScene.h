@@ -20,7 +20,8 @@ namespace needleplan
         /** \brief The path of puncture k (from 1) of \e punctures: kPath for one puncture,
             path_<k>.mrk.json for several (Slicer reads one markup per file). */
         std::string pathFile(std::size_t k, std::size_t punctures);
-        /** \brief Mesh obstacle k (from 1) as obstacle_<k>_<name>.ply, the name made file-safe. */
+        /** \brief Mesh obstacle k (from 1) as obstacle_<k>_<name>.ply, the name's first 64
+            characters made file-safe. */
         std::string obstacleFile(std::size_t k, const std::string &name);
     }  // namespace slicer_files
 
