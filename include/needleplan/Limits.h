@@ -109,8 +109,9 @@ namespace needleplan
             fraction (relative): the bound is trusted only to round-off, so a branch whose best
             completion ties the incumbent in exact arithmetic is never cut by a rounding error. */
         constexpr double kBoundSlack = 1e-9;
-        /** \brief A point within this times R of the skin plane or the tissue box counts as on
-            it (the exact arc checks, a port on the tissue's boundary): the round-off of a point
+        /** \brief A point within this times R of the skin plane, the tissue box or an obstacle
+            counts as on it (the exact arc checks, a port on the tissue's boundary, a target on a
+            shell's triangle): the round-off of a point
             computed on an arc of radius R, a few thousand units in the last place. */
         constexpr double kBoundaryTolerance = 1e-12;
         /** \brief A template's axes u and v (ports.u, ports.v) count as orthogonal if the cosine

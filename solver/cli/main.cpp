@@ -12,6 +12,7 @@
 #include <boost/program_options.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -303,6 +304,35 @@ namespace
     }
 }  // namespace
 
+namespace
+{
+    /** \e message on one line: a file name may hold a newline or another control character,
+        which is written escaped, as JSON writes it. */
+    std::string oneLine(const std::string &message)
+    {
+        std::string line;
+        for (const char c : message)
+        {
+            const auto byte = static_cast<unsigned char>(c);
+            if (byte >= 0x20 && byte != 0x7F)
+                line += c;
+            else if (c == '\n')
+                line += "\\n";
+            else if (c == '\r')
+                line += "\\r";
+            else if (c == '\t')
+                line += "\\t";
+            else
+            {
+                char escaped[8];
+                std::snprintf(escaped, sizeof escaped, "\\u%04X", unsigned(byte));
+                line += escaped;
+            }
+        }
+        return line;
+    }
+}  // namespace
+
 int main(int argc, char **argv)
 {
     Options options;
@@ -312,20 +342,16 @@ int main(int argc, char **argv)
     }
     catch (const po::error &e)
     {
-        std::cerr << "needleplan: error: " << e.what() << " (" << kUsage << ")\n";
+        std::cerr << "needleplan: error: " << oneLine(e.what()) << " (" << kUsage << ")\n";
         return kExitBadInput;
     }
     try
     {
         return run(options);
     }
-    catch (const ProblemError &e)
+    catch (const std::exception &e)  // ProblemError, MeshError, a file that cannot be written
     {
-        std::cerr << "needleplan: error: " << e.what() << "\n";
-    }
-    catch (const std::exception &e)
-    {
-        std::cerr << "needleplan: error: " << e.what() << "\n";
+        std::cerr << "needleplan: error: " << oneLine(e.what()) << "\n";
     }
     return kExitBadInput;
 }

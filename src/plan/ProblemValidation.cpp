@@ -256,11 +256,13 @@ namespace needleplan
                                bool solid, Inside inside, Distance distance)
         {
             const double clearance = traits.clearance;
+            // A target on a shell's triangle is computed there to round-off: it counts as on it.
+            const double onIt = limit::kBoundaryTolerance * p.radius;
             for (std::size_t i = 0; i < p.targets.size(); ++i)
             {
                 if (solid && inside(p.targets[i]))
                     failField(targetField(p, i), "lies inside " + obstacle);
-                if ((clearance > 0.0 || !solid) && distance(p.targets[i]) <= clearance)
+                if ((clearance > 0.0 || !solid) && distance(p.targets[i]) <= clearance + onIt)
                     failField(targetField(p, i), clearance > 0.0 ? "lies within " + formatNumber(clearance) + " of " +
                                                                        obstacle + " (its clearance)"
                                                                  : "lies on " + obstacle);

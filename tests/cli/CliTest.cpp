@@ -742,6 +742,25 @@ namespace
                       "--slicer needs a name, not an empty one"}),
         [](const ::testing::TestParamInfo<UsageCase> &info) { return info.param.name; });
 
+    TEST(CliErrors, AFileNameWithANewlineStillGivesOneLine)
+    {
+        const fs::path directory = freshPath("new\nline");
+        fs::create_directories(directory);
+        const fs::path problem = directory / "p.json";
+        writeFile(problem, R"({"needle": 1})");
+        const CliRun bad = runCli({"plan", problem.string(), "--quiet"});
+        EXPECT_EQ(bad.exitCode, 1) << describe(bad);
+        EXPECT_NE(bad.err.find("new\\nline/p.json: field 'needle': must be an object"), std::string::npos)
+            << describe(bad);
+        EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << describe(bad);
+        const CliRun unwritable = runCli({"plan", writeProblem(example1Small()).string(), "--quiet", "-o",
+                                          (directory / "no\nsuch" / "p.json").string()});
+        EXPECT_EQ(unwritable.exitCode, 1) << describe(unwritable);
+        EXPECT_NE(unwritable.err.find("no\\nsuch/p.json: cannot write the plan file"), std::string::npos)
+            << describe(unwritable);
+        EXPECT_EQ(std::count(unwritable.err.begin(), unwritable.err.end(), '\n'), 1) << describe(unwritable);
+    }
+
     TEST(CliOutput, AFullDiskIsAnErrorForEveryOutputFileEvenAShortOne)
     {
         // /dev/full takes the open and refuses the write: a short file fails only at its flush.

@@ -355,6 +355,16 @@ TEST(MeshObstacle, ATargetWithinAnObstaclesClearanceIsAnError)
               "p.json: field 'targets[0] (0.5, -0.5, 0.5)': lies within 0.6 of obstacles[0] (its clearance)");
 }
 
+TEST(MeshObstacle, ATargetOnAShellsTriangleLiesOnItThoughRoundOffPutsItBeside)
+{
+    // (0.3, 0.65, 1.5) lies in the triangle (0.2, 0.5, 1.5), (0.4, 0.5, 1.5), (0.3, 0.9, 1.5); its
+    // computed distance is 5.6e-17, not 0, and the needle touching the shell there is refused.
+    EXPECT_EQ(message(R"({"type": "mesh", "file": "one_triangle_shell.obj", "surface": "shell"})", "[0.3, 0.65, 1.5]"),
+              "p.json: field 'targets[0] (0.3, 0.65, 1.5)': lies on obstacles[0]");
+    EXPECT_EQ(message(R"({"type": "mesh", "file": "one_triangle_shell.obj", "surface": "shell"})", "[0.3, 0.65, 1.51]"),
+              "no error");
+}
+
 TEST(MeshObstacle, BadInputsNameTheField)
 {
     const std::string cube = R"("type": "mesh", "file": "unit_cube.obj")";
