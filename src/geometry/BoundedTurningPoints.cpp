@@ -3,6 +3,7 @@
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/geometry/TurningPoint.h"
 
+#include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/roots.hpp>
 
 #include <algorithm>
@@ -204,6 +205,51 @@ namespace needleplan
             return {in, Verdict::Refused};
         }
 
+        /** The end of an allowed stretch between \e a and \e b (allowed at \e a alone if
+            \e allowedAtA, else at \e b alone), into \e out where a limit, not the torus, ends the
+            stretch and L falls towards that end (a minimum of L over the allowed points). */
+        void addLimitEnd(const CsPath &insertion, double a, double b, bool allowedAtA, const Eigen::Vector3d &target,
+                         const Excess &excess, std::vector<double> &out)
+        {
+            const auto [end, past] = allowedEnd(insertion, a, b, allowedAtA, target, excess);
+            const double slope = boundedTurningSlope(insertion, end, target);
+            if (past == Verdict::Refused && (allowedAtA ? slope < 0.0 : slope > 0.0))
+                out.push_back(end);
+        }
+
+        /** The ends of allowed stretches that lie wholly between two scan points, both refused:
+            where the scan's excess has a refused local minimum, the excess's least value
+            between the neighbouring points is sought (Brent), and where it is allowed, the
+            stretch about it gives its two ends (addLimitEnd()). */
+        void narrowStretchEnds(const CsPath &insertion, const std::vector<double> &points,
+                               const std::vector<double> &excesses, const Eigen::Vector3d &target, const Excess &excess,
+                               std::vector<double> &out)
+        {
+            constexpr int kBits = 40;  // the least excess to about 1e-12 of the bracket
+            const std::size_t n = points.size();
+            const auto refused = [&](std::size_t i) { return verdictOf(excesses[i]) == Verdict::Refused; };
+            const auto below = [&](std::size_t j, std::size_t i) { return refused(j) && excesses[j] < excesses[i]; };
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                if (!refused(i) || (i > 0 && (!refused(i - 1) || below(i - 1, i))) ||
+                    (i + 1 < n && (!refused(i + 1) || below(i + 1, i))))
+                    continue;
+                const double lo = points[i > 0 ? i - 1 : i], hi = points[i + 1 < n ? i + 1 : i];
+                if (!(hi - lo > kSameParam))
+                    continue;
+                const auto f = [&](double u) {
+                    const double e = excessAt(insertion, u, target, excess);
+                    return std::isnan(e) ? std::numeric_limits<double>::max() : e;
+                };
+                boost::uintmax_t iterations = 100;
+                const double least = boost::math::tools::brent_find_minima(f, lo, hi, kBits, iterations).first;
+                if (verdictOf(excessAt(insertion, least, target, excess)) != Verdict::Allowed)
+                    continue;
+                addLimitEnd(insertion, lo, least, false, target, excess, out);
+                addLimitEnd(insertion, least, hi, true, target, excess, out);
+            }
+        }
+
         /** The ends of the allowed stretches of [0, upTo] where a limit, not the torus, ends
             them and L falls towards it. The scan's points: every kScanStep and \e candidates. */
         void limitEnds(const CsPath &insertion, double upTo, const Eigen::Vector3d &target, const Excess &excess,
@@ -225,23 +271,18 @@ namespace needleplan
             if (upTo > arcEnd)
                 addSteps(arcEnd, upTo, kMostStraightScanSteps);
             std::sort(points.begin(), points.end());
-            const auto allowedAt = [&](double u) {
-                return verdictOf(excessAt(insertion, u, target, excess)) == Verdict::Allowed;
-            };
-            bool previous = allowedAt(points.front());
+            std::vector<double> excesses(points.size());
+            for (std::size_t i = 0; i < points.size(); ++i)
+                excesses[i] = excessAt(insertion, points[i], target, excess);
+            bool previous = verdictOf(excesses.front()) == Verdict::Allowed;
             for (std::size_t i = 1; i < points.size(); ++i)
             {
-                const bool now = allowedAt(points[i]);
+                const bool now = verdictOf(excesses[i]) == Verdict::Allowed;
                 if (now != previous)
-                {
-                    const auto [end, past] = allowedEnd(insertion, points[i - 1], points[i], previous, target, excess);
-                    const double slope = boundedTurningSlope(insertion, end, target);
-                    // A minimum over the allowed points: L falls up to the end of the stretch.
-                    if (past == Verdict::Refused && (previous ? slope < 0.0 : slope > 0.0))
-                        out.push_back(end);
-                }
+                    addLimitEnd(insertion, points[i - 1], points[i], previous, target, excess, out);
                 previous = now;
             }
+            narrowStretchEnds(insertion, points, excesses, target, excess, out);
         }
     }  // namespace
 

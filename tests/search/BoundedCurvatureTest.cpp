@@ -224,6 +224,48 @@ TEST(BoundedCurvature, TurningPointsUnderLimitsHoldTheEndsOfTheAllowedStretches)
     EXPECT_GT(newCandidates, 100);
 }
 
+TEST(BoundedCurvature, AnAllowedStretchNarrowerThanTheScanStillGivesItsEnds)
+{
+    // Found by a review: under an angle and a depth limit the only allowed points of this
+    // channel lie in [0.1945, 0.2794], between two of the scan's points, both refused; every
+    // plain candidate is refused, so without the stretch's ends no plan would go on from here.
+    const double radius = 1.0, maxSweep = 0.4204, maxZ = 1.6939;
+    const TipFrame from(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1676, -0.4423, 0.8811).normalized(),
+                        Eigen::Vector3d(-0.3704, 0.8000, 0.4720));
+    const CsPath insertion = shortestCsPath(from, Eigen::Vector3d(0.5096, -1.9333, -0.7163), radius);
+    const Eigen::Vector3d target(-0.2100, -1.5727, 1.4849);
+    const auto excess = [&](const CsPath &path) {
+        const double endZ = path.arc.end().z() + path.straight * path.arc.headingAt(path.arc.angle).z();
+        const double deepest = std::max(path.arc.rangeAlong(Eigen::Vector3d::UnitZ()).second, endZ);
+        return std::max(path.arc.angle - maxSweep, deepest - maxZ);
+    };
+    // The dense scan's least L over the allowed points.
+    double least = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 20000; ++i)
+    {
+        const CsPath path = shortestCsPath(insertion.frameAt(insertion.endParam() * i / 20000.0), target, radius);
+        if (path.reachable && !(excess(path) > 0.0))
+            least = std::min(least, path.length());
+    }
+    ASSERT_TRUE(std::isfinite(least));
+    double best = std::numeric_limits<double>::infinity();
+    for (double u : boundedTurningPoints(insertion, insertion.endParam(), target, excess))
+    {
+        const CsPath path = shortestCsPath(insertion.frameAt(u), target, radius);
+        if (!path.reachable || excess(path) > 0.0)
+            continue;
+        best = std::min(best, path.length());
+        // Replayed: the tip at u, spun and inserted along the arc and then straight, is at the target.
+        TipFrame tip = insertion.frameAt(u);
+        tip.spin(path.spin);
+        tip.insert(path.arc.length(), radius);
+        tip.bend(path.straight, 0.0);
+        EXPECT_LT((tip.position() - target).norm(), 1e-9 * radius) << u;
+    }
+    EXPECT_LE(best, least + 1e-9);
+    EXPECT_GE(best, least - 1e-3);  // the scan's spacing
+}
+
 TEST(BoundedCurvature, SlopeIsTheDerivativeOfTheLength)
 {
     // dL/ds in closed form against central differences, on arcs and straight pieces.

@@ -33,7 +33,10 @@ namespace needleplan
         away from them, so that the least L over the allowed points of each piece is among the
         candidates (the local minima of L over the set the limits leave). Those ends are found by
         scanning every pi/16 and at the points above, and solving each change on the excess by
-        Boost's TOMS 748 to 1e-12; each is on the allowed side of the change. */
+        Boost's TOMS 748 to 1e-12; each is on the allowed side of the change. A stretch wholly
+        between two refused scan points is found where the scanned excess has a refused local
+        minimum, by minimising the excess between its neighbours (Brent); one narrower than
+        that minimum's basin can still be missed. */
     template <typename Excess>
     std::vector<double> boundedTurningPoints(const CsPath &insertion, double upTo, const Eigen::Vector3d &target,
                                              const Excess &excess);
