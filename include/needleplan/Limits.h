@@ -65,8 +65,10 @@ namespace needleplan
         constexpr std::size_t kMaxIntermediateDepths = 16;
         /** \brief The work budget: most first arcs one search may try (target orders, or target
             pairs without the exhaustive search, x ports x rotations), and as many arcs towards
-            waypoints with intermediate turns: about a minute of search; beyond it a typo in a
-            grid size is the likelier cause than a wish. */
+            waypoints with intermediate turns: beyond it a typo in a grid size is the likelier
+            cause than a wish. It counts first arcs, not time: what grows from each (the order
+            search's nodes, a wide beam, bounded curvature's scans, intermediate turns beyond the
+            first) can make a problem within it take many minutes. */
         constexpr double kMaxFirstArcs = 2e9;
 
         // ---------------------------------------------------------------- sizes and numbers
