@@ -77,7 +77,7 @@ namespace needleplan
             const Eigen::Vector3d across = d - a * heading;
             const double b = across.norm();
             if (!(b > 1e-14 * std::max(d.norm(), r)))
-                return false;  // target on the heading line: no arc plane
+                return false;                      // target on the heading line: no arc plane
             const Eigen::Vector3d m = across / b;  // new bevel: puts the target in the new arc's plane
 
             out.s = s;
@@ -224,8 +224,8 @@ namespace needleplan
                 closed form's round-off, so each is bracketed on its side of psi and bisected.
                 Where one is not bracketed (no sign change: a double root, or none) the closed
                 form's stand, or, where A0 / B0 lay beyond 1 (\e beyondOne), none: false. */
-            bool polish(const Arc &arc, const Eigen::Vector3d &target, CircleRoots &roots, double tolerance,
-                        bool beyondOne)
+            [[gnu::cold, gnu::noinline]] bool polish(const Arc &arc, const Eigen::Vector3d &target, CircleRoots &roots,
+                                                     double tolerance, bool beyondOne)
             {
                 const double psi = std::atan2(roots.y, roots.x), delta = std::acos(roots.c);
                 const double width = std::min(delta + std::sqrt(2.0 * tolerance), kPi);
@@ -307,7 +307,7 @@ namespace needleplan
                 }
                 if (illConditioned &&
                     !polish(arc, target, roots, tolerance, std::abs(cosU) > 1.0 + kCoefficientTolerance))
-                    return CircleRoots{};
+                    roots.kind = CircleRoots::Kind::none;  // (the one object returned: no copy)
                 roots.backward =
                     forwardOnly &&
                     surelyBackward(roots.sd, rho, target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r);
@@ -372,8 +372,8 @@ namespace needleplan
                 acos and atan2 (\e endCos, \e endSin: the arc's end direction, or NaN); with
                 \e forwardOnly, the root psi + delta is left out where it surely turns backward
                 (surelyBackward): no search takes a new arc of forward angle pi or more. */
-            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s,
-                                   bool screen, bool filter, double endCos, double endSin, bool forwardOnly)
+            std::size_t candidates(const Arc &arc, const Eigen::Vector3d &target, std::array<double, 2> &s, bool screen,
+                                   bool filter, double endCos, double endSin, bool forwardOnly)
             {
                 CircleRoots roots = circleRoots(arc, target, screen, filter, forwardOnly);
                 return candidatesOn(roots, arc.angle, endCos, endSin, s);
@@ -443,8 +443,7 @@ namespace needleplan
                 const std::uint64_t off1 = (sin1 < -margin) | (endKnown & (endCos * sin1 - endSin * cos1 > margin));
                 const double size = std::abs(px0[i]) + std::abs(py0[i]) + std::abs(pz0[i]) + centreSize;
                 const std::uint64_t backward1 = rho * sd > kBackwardMargin * size;
-                const std::uint64_t rootsOff =
-                    screened & regular & (sd > kLeastSine) & off0 & (off1 | backward1);
+                const std::uint64_t rootsOff = screened & regular & (sd > kLeastSine) & off0 & (off1 | backward1);
                 out[i] = 1u - ((clearMiss & offCircle) | rootsOff);
             }
         }
