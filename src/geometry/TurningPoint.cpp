@@ -21,8 +21,10 @@ namespace needleplan
             B0 have cancelled to a relative error above 1e-13, which its roots magnify (to 1e-5
             in s where the new arc is 1e-4 of a turn): there they are polished on g itself. */
         constexpr double kIllConditioned = 1e-3;
-        /** The round-off of A0 and B0, relative to K^2 (a few ulps of their terms). */
-        constexpr double kCoefficientRoundOff = 1e-15;
+        /** The round-off of A0 and B0, relative to K^2 and to the coordinates' size over R (the
+            target's offset from the centre is rounded to a few ulps of the coordinates, which
+            enter A0 and B0 times R^3): ten times a few ulps. */
+        constexpr double kCoefficientRoundOff = 2e-15;
 
         /** Maps a circle parameter to [0, angle] if it lies on the arc (with a small tolerance
             at both ends); returns a negative value otherwise. */
@@ -281,11 +283,13 @@ namespace needleplan
                 if (screen && std::abs(a0) > 1.01 * std::abs(b0))
                     return roots;
                 const double cosU = a0 / b0;
-                // Near the circle A0 and B0 carry a round-off of about 1e-15 K^2 each, so A0 / B0
-                // may pass 1 by that over |B0| where two close roots exist: they are sought there.
+                // Near the circle A0 and B0 carry a round-off of a few ulps of K^2 times the
+                // coordinates' size over R, so A0 / B0 may pass 1 by that over |B0| where two
+                // close roots exist: they are sought there.
                 const bool illConditioned = std::abs(b0) < kIllConditioned * scale;
+                const double size = (target.cwiseAbs().sum() + arc.center.cwiseAbs().sum() + r) / r;
                 const double tolerance =
-                    illConditioned ? std::max(kCoefficientTolerance, kCoefficientRoundOff * scale / std::abs(b0))
+                    illConditioned ? std::max(kCoefficientTolerance, kCoefficientRoundOff * size * scale / std::abs(b0))
                                    : kCoefficientTolerance;
                 if (std::abs(cosU) > 1.0 + tolerance)
                     return roots;
@@ -433,7 +437,9 @@ namespace needleplan
                 const std::uint64_t offCircle = std::abs(a0) > kNotOnCircle * k * k;
                 const double rho = std::sqrt(rho2);
                 const double b0 = 4.0 * r * rho * kk;
-                const std::uint64_t regular = std::abs(b0) > kNotOnCircle * k * k;
+                // Near the circle (kIllConditioned) circleRoots() finds the roots on g itself,
+                // without this screen.
+                const std::uint64_t regular = std::abs(b0) > kIllConditioned * k * k;
                 const double c = std::min(1.0, std::max(-1.0, a0 / b0));
                 const double sd = std::sqrt(std::max(0.0, 1.0 - c * c));
                 const double margin = kDirectionMargin * rho;

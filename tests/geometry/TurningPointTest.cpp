@@ -403,15 +403,17 @@ TEST(TurningPoints, PossibleTurnsRuleOutOnlyPointsTheScreenFindsNothingFor)
 
 TEST(TurningPoints, ATargetNearTheArcsCircleStillGivesItsShortNextArcExactly)
 {
-    // The target reached from a known turning point s0 by a next arc of only 1e-2 to 3e-4 of a
+    // The target reached from a known turning point s0 by a next arc of only 1e-2 to 1e-4 of a
     // radian, so it lies near the arc's own circle: there the closed form's coefficients cancel
     // and its root was off by up to 1e-5 in s (residual 3e-9 R, above the search's 1e-10 R).
     RandomGeometry random(29);
-    for (double next : {1e-2, 3e-3, 1e-3, 3e-4})
+    for (double next : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4})
         for (int trial = 0; trial < 400; ++trial)
         {
             Arc arc = random.arc(kPi);
             arc.angle = kPi;
+            if (trial % 3 == 2)
+                arc.center += 100.0 * arc.radius * random.unit();  // the round-off grows with it
             const double s0 = random.uniform(0.2, kPi - 0.2);
             double spin = random.uniform(0.3, kPi - 0.3);
             if (trial % 2 == 1)
@@ -423,8 +425,10 @@ TEST(TurningPoints, ATargetNearTheArcsCircleStillGivesItsShortNextArcExactly)
                 if (nearest == nullptr || std::abs(tp.s - s0) < std::abs(nearest->s - s0))
                     nearest = &tp;
             ASSERT_NE(nearest, nullptr) << next << " " << trial;
-            EXPECT_NEAR(nearest->s, s0, 1e-9) << next << " " << trial;
-            EXPECT_NEAR(nearest->next.angle, next, 1e-9) << next << " " << trial;
+            // Where the target is that close, the coordinates' round-off (1e-14 R at 100 R from
+            // the origin) moves the root by up to about 1e-9: it is where the target is reached.
+            EXPECT_NEAR(nearest->s, s0, 1e-8) << next << " " << trial;
+            EXPECT_NEAR(nearest->next.angle, next, 1e-8) << next << " " << trial;
             expectExecutable(arc, *nearest, target);
         }
 }
