@@ -113,7 +113,8 @@ namespace needleplan
 
     unsigned int MultiTargetGoal::maxSampleCount() const
     {
-        return std::numeric_limits<unsigned int>::max();
+        // None while the space records another goal's targets: no state it makes could be this goal's.
+        return spaceMask() == kUnrecorded ? 0u : std::numeric_limits<unsigned int>::max();
     }
 
     void MultiTargetGoal::print(std::ostream &out) const

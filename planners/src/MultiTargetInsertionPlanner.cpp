@@ -359,8 +359,11 @@ namespace needleplan
 
     bool MultiTargetInsertionPlanner::problemChanged() const
     {
+        // A goal made later on the same space renumbers the targets the states record.
+        const auto &space = *si_->getStateSpace()->as<NeedleStateSpace>();
         const std::optional<std::vector<Eigen::Vector3d>> targets = targetsOf(pdef_->getGoal().get());
-        return !targets || *targets != searchedTargets_ || candidatePorts() != searchedPorts_;
+        return !targets || *targets != searchedTargets_ || space.getTargets() != searchedTargets_ ||
+               candidatePorts() != searchedPorts_;
     }
 
     bool MultiTargetInsertionPlanner::thresholdMet() const
@@ -411,7 +414,7 @@ namespace needleplan
         const double skinZ = portRegion_ ? portRegion_->z : -kInfinity;
         if (!validPlaces(space, *targets, ports, failure))
             return false;
-        // The path's states record these targets (a GoalState's too, not only a MultiTargetGoal's).
+        // The path's states record these targets (another goal on the space may have set others).
         if (space.getTargets() != *targets)
         {
             const auto *region = dynamic_cast<const ob::GoalRegion *>(pdef_->getGoal().get());
@@ -444,7 +447,7 @@ namespace needleplan
         const std::optional<std::size_t> start = portRegion_ ? std::nullopt : outsideBounds(space, ports);
         if (start)
             return refuse(ob::PlannerStatus::INVALID_START,
-                          "start state " + std::to_string(*start) + " lies outside the state space's bounds");
+                          "start state " + std::to_string(*start + 1) + " lies outside the state space's bounds");
         if (const std::optional<std::size_t> outside = outsideBounds(space, targets))
             return refuse(ob::PlannerStatus::INVALID_GOAL,
                           "target " + std::to_string(*outside + 1) + " lies outside the state space's bounds");
@@ -603,9 +606,10 @@ namespace needleplan
             }
             if (chain.arcs[k].target >= 0)
                 reached |= std::uint32_t(1) << unsigned(chain.arcs[k].target);
-            const std::size_t target = vertex(arc.frameAt(arc.endParam()));
-            treeEdges_.push_back({from, target, radius * (arc.endParam() - at)});
-            treeTargets_.push_back(target);
+            const std::size_t end = vertex(arc.frameAt(arc.endParam()));
+            treeEdges_.push_back({from, end, radius * (arc.endParam() - at)});
+            if (chain.arcs[k].target >= 0)  // not an intermediate turn's end
+                treeTargets_.push_back(end);
         }
     }
 

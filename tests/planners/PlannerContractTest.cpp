@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
@@ -338,4 +339,44 @@ TEST(PlannerContract, AGoalMadeLaterOnTheSameSpaceNeverSatisfiesAnEarlierOneByIt
     placeAt(targets[0], 3u);  // the reversed order's first two: targets 3 and 2
     EXPECT_FALSE(first.isSatisfied(state.get()));
     EXPECT_FALSE(reversed.isSatisfied(state.get()));
+}
+
+TEST(PlannerContract, WithIntermediateTurnsOnlyTheTargetsAreGoalVerticesOfThePlannerData)
+{
+    Problem problem = exampleOne();
+    problem.ports.nx = problem.ports.ny = 3;
+    problem.rotationSamples = 31;
+    problem.intermediateTurns = 1;
+    problem.intermediateRotations = 12;
+    OmplProblem ompl(problem, [](const ob::State *) { return true; });
+    ompl.planner->setThreads(2);
+    ASSERT_EQ(ompl.planner->solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
+    ompl.expectReplays();
+    const Plan &plan = ompl.planner->getPlan();
+    const auto turnEnds = std::count_if(plan.steps.begin(), plan.steps.end(), [](const PlanStep &step) {
+        return step.action == PlanStep::Action::Insert && step.reachesTarget == 0;
+    });
+    ASSERT_GT(turnEnds, 0) << "the plan should turn on the way to a target";
+    ob::PlannerData data(ompl.si);
+    ompl.planner->getPlannerData(data);
+    ASSERT_EQ(data.numGoalVertices(), problem.targets.size());
+    unsigned satisfying = 0;
+    for (unsigned g = 0; g < data.numGoalVertices(); ++g)
+    {
+        const Eigen::Vector3d at = NeedleStateSpace::getTipFrame(data.getGoalVertex(g).getState()).position();
+        const bool onATarget =
+            std::any_of(problem.targets.begin(), problem.targets.end(),
+                        [&](const Eigen::Vector3d &t) { return (t - at).norm() <= 1e-9 * problem.radius; });
+        EXPECT_TRUE(onATarget) << at.transpose();
+        satisfying += ompl.pdef->getGoal()->isSatisfied(data.getGoalVertex(g).getState()) ? 1 : 0;
+    }
+    EXPECT_EQ(satisfying, 1u);
+
+    // A goal made later on the same space renumbers the targets the states record: the next
+    // solve() searches again, for its own goal, and its path satisfies it.
+    const MultiTargetGoal other(ompl.si, {problem.targets[0] + Eigen::Vector3d(0.01, 0.0, 0.0)}, 1e-6);
+    ompl.planner->setThreads(2);
+    ASSERT_EQ(ompl.planner->solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
+    auto *path = ompl.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+    EXPECT_TRUE(ompl.pdef->getGoal()->isSatisfied(path->getStates().back()));
 }

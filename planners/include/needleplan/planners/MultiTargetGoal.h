@@ -52,7 +52,8 @@ namespace needleplan
         void print(std::ostream &out) const override;
         /** \brief A tip state at the next target (in turn) with a random orientation. */
         void sampleGoal(ompl::base::State *state) const override;
-        /** \brief Unbounded: every orientation at a target is a goal state. */
+        /** \brief Unbounded: every orientation at a target is a goal state (0 while the space
+            records another goal's targets). */
         unsigned int maxSampleCount() const override;
 
     private:
