@@ -37,6 +37,9 @@ namespace needleplan
 
         // ---------------------------------------------------------------- search sizes
 
+        /** \brief Most channel states SequentialTargetsPlanner offers a later stage as starts
+            (its tree_starts): beyond, a stage's start set is a typo's. */
+        constexpr long long kMaxTreeStarts = 100000;
         /** \brief Most worker threads a caller may ask for (the CLI's --threads, the planner's
             threads): a port is a thread's unit of work, and beyond this many a typo is likelier
             than a machine. */

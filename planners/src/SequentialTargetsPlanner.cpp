@@ -1,5 +1,6 @@
 #include "needleplan/planners/SequentialTargetsPlanner.h"
 
+#include "needleplan/Limits.h"
 #include "needleplan/geometry/PointSteering.h"
 #include "needleplan/planners/MultiTargetGoal.h"
 #include "needleplan/statespaces/NeedleControlSpace.h"
@@ -33,9 +34,6 @@ namespace needleplan
             out << std::setprecision(17) << value;
             return out.str();
         }
-
-        /** Most channel states offered as starts: beyond, a stage's start set is a typo's. */
-        constexpr unsigned kMaxTreeStarts = 100000;
 
         /** A stage's goal: a state that has reached a target the stage's starts had not. Its
             samples are tip states at those targets (in turn, random orientations). */
@@ -115,7 +113,7 @@ namespace needleplan
         declareParam<double>("stage_time", this, &SequentialTargetsPlanner::setStageTime,
                              &SequentialTargetsPlanner::getStageTime, "0.:1.:10000.");
         declareParam<unsigned>("tree_starts", this, &SequentialTargetsPlanner::setTreeStarts,
-                               &SequentialTargetsPlanner::getTreeStarts, "1:" + std::to_string(kMaxTreeStarts));
+                               &SequentialTargetsPlanner::getTreeStarts, "1:" + std::to_string(limit::kMaxTreeStarts));
         addPlannerProgressProperty("targets reached INTEGER", [this] { return std::to_string(getTargetsReached()); });
         addPlannerProgressProperty("tissue damage so far REAL", [this] { return fullPrecision(getTissueDamage()); });
         // OMPL's name for the best solution's cost: the damage once every target is reached.
@@ -134,9 +132,9 @@ namespace needleplan
 
     void SequentialTargetsPlanner::setTreeStarts(unsigned count)
     {
-        if (count < 1 || count > kMaxTreeStarts)
+        if (count < 1 || count > limit::kMaxTreeStarts)
             throw std::invalid_argument(getName() + ": tree_starts must be between 1 and " +
-                                        std::to_string(kMaxTreeStarts));
+                                        std::to_string(limit::kMaxTreeStarts));
         treeStarts_ = count;
     }
 

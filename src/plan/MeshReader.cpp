@@ -155,8 +155,6 @@ namespace needleplan
             return text;
         }
 
-        /** assimp 5.2's PLY reader never returns on a header without end_header. It takes a file
-            for PLY by its extension or by "ply" in any case at its start (as "PLY" too). */
         /** Every element a PLY header declares takes a byte at least, in text or binary:
             assimp would read a header's count of two billion from a file of a few hundred bytes
             for minutes and gigabytes. */
@@ -182,6 +180,8 @@ namespace needleplan
                                 std::to_string(body) + " bytes after it can hold");
         }
 
+        /** assimp 5.2's PLY reader never returns on a header without end_header. It takes a file
+            for PLY by its extension or by "ply" in any case at its start (as "PLY" too). */
         void requireCompletePlyHeader(const std::string &path)
         {
             std::ifstream in(path, std::ios::binary);

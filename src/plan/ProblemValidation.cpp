@@ -257,7 +257,7 @@ namespace needleplan
         {
             const double clearance = traits.clearance;
             // A target on a shell's triangle is computed there to round-off: it counts as on it.
-            const double onIt = limit::kBoundaryTolerance * p.radius;
+            const double onIt = clearance > 0.0 ? 0.0 : limit::kBoundaryTolerance * p.radius;
             for (std::size_t i = 0; i < p.targets.size(); ++i)
             {
                 if (solid && inside(p.targets[i]))

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 
 namespace needleplan
 {
@@ -164,7 +165,15 @@ namespace needleplan
         const ordered_json limitSection = limits(p.limits);
         if (!limitSection.empty())
             doc["limits"] = limitSection;
-        // A mesh file's path need not be UTF-8 on Linux: such bytes become U+FFFD, not an exception.
-        return doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+        try
+        {
+            return doc.dump(2) + "\n";
+        }
+        catch (const nlohmann::ordered_json::type_error &)
+        {
+            // A mesh file's path need not be UTF-8 on Linux; rewritten, it would name another file.
+            throw std::invalid_argument("the problem cannot be written as JSON: a mesh file's path (or another "
+                                        "string) is not UTF-8");
+        }
     }
 }  // namespace needleplan
