@@ -1,5 +1,7 @@
 #include "needleplan/planners/MultiTargetInsertionPlanner.h"
 
+#include "CountParameter.h"
+
 #include "needleplan/geometry/CsPath.h"
 #include "needleplan/plan/PlanSampling.h"
 #include "needleplan/plan/ProblemValidation.h"
@@ -70,12 +72,6 @@ namespace needleplan
             }
         }
 
-        /** The range of a parameter as declareParam() suggests it. */
-        std::string rangeOf(long long lo, long long hi)
-        {
-            return std::to_string(lo) + ":" + std::to_string(hi);
-        }
-
         /** The targets of a goal the planner understands (a MultiTargetGoal), or nothing. A
             GoalState is not one: it asks for an orientation at the end, which the needle's last
             arc fixes, and a GoalStates asks for any one of its states, not all. */
@@ -110,9 +106,8 @@ namespace needleplan
         specs_.optimizingPaths = true;
         specs_.multithreaded = true;
         specs_.directed = true;
-        declareParam<unsigned>("rotation_samples", this, &MultiTargetInsertionPlanner::setRotationSamples,
-                               &MultiTargetInsertionPlanner::getRotationSamples,
-                               rangeOf(1, limit::kMaxRotationSamples));
+        declareCount("rotation_samples", &MultiTargetInsertionPlanner::setRotationSamples,
+                     &MultiTargetInsertionPlanner::getRotationSamples, 1, limit::kMaxRotationSamples);
         declareParam<bool>("reachability_filter", this, &MultiTargetInsertionPlanner::setReachabilityFilter,
                            &MultiTargetInsertionPlanner::getReachabilityFilter, "0,1");
         declareParam<bool>("tree_of_arcs", this, &MultiTargetInsertionPlanner::setTreeOfArcs,
@@ -122,27 +117,35 @@ namespace needleplan
         declareParam<std::string>("order_search", this, &MultiTargetInsertionPlanner::setOrderSearch,
                                   &MultiTargetInsertionPlanner::getOrderSearch,
                                   "auto,exhaustive,branch_and_bound,beam");
-        declareParam<unsigned>("beam_width", this, &MultiTargetInsertionPlanner::setBeamWidth,
-                               &MultiTargetInsertionPlanner::getBeamWidth, rangeOf(1, limit::kMaxBeamWidth));
-        declareParam<unsigned>("threads", this, &MultiTargetInsertionPlanner::setThreads,
-                               &MultiTargetInsertionPlanner::getThreads, rangeOf(0, limit::kMaxThreads));
-        declareParam<unsigned>("intermediate_turns", this, &MultiTargetInsertionPlanner::setIntermediateTurns,
-                               &MultiTargetInsertionPlanner::getIntermediateTurns,
-                               rangeOf(0, limit::kMaxIntermediateTurns));
-        declareParam<unsigned>("intermediate_rotations", this, &MultiTargetInsertionPlanner::setIntermediateRotations,
-                               &MultiTargetInsertionPlanner::getIntermediateRotations,
-                               rangeOf(1, limit::kMaxIntermediateRotations));
+        declareCount("beam_width", &MultiTargetInsertionPlanner::setBeamWidth,
+                     &MultiTargetInsertionPlanner::getBeamWidth, 1, limit::kMaxBeamWidth);
+        declareCount("threads", &MultiTargetInsertionPlanner::setThreads, &MultiTargetInsertionPlanner::getThreads, 0,
+                     limit::kMaxThreads);
+        declareCount("intermediate_turns", &MultiTargetInsertionPlanner::setIntermediateTurns,
+                     &MultiTargetInsertionPlanner::getIntermediateTurns, 0, limit::kMaxIntermediateTurns);
+        declareCount("intermediate_rotations", &MultiTargetInsertionPlanner::setIntermediateRotations,
+                     &MultiTargetInsertionPlanner::getIntermediateRotations, 1, limit::kMaxIntermediateRotations);
         declareParam<bool>("refine", this, &MultiTargetInsertionPlanner::setRefine,
                            &MultiTargetInsertionPlanner::getRefine, "0,1");
-        declareParam<unsigned>("port_grid_x", this, &MultiTargetInsertionPlanner::setPortGridX,
-                               &MultiTargetInsertionPlanner::getPortGridX, rangeOf(1, (long long)limit::kMaxPorts));
-        declareParam<unsigned>("port_grid_y", this, &MultiTargetInsertionPlanner::setPortGridY,
-                               &MultiTargetInsertionPlanner::getPortGridY, rangeOf(1, (long long)limit::kMaxPorts));
+        declareCount("port_grid_x", &MultiTargetInsertionPlanner::setPortGridX,
+                     &MultiTargetInsertionPlanner::getPortGridX, 1, (long long)limit::kMaxPorts);
+        declareCount("port_grid_y", &MultiTargetInsertionPlanner::setPortGridY,
+                     &MultiTargetInsertionPlanner::getPortGridY, 1, (long long)limit::kMaxPorts);
         addPlannerProgressProperty("best tissue damage REAL", [this] { return fullPrecision(getBestDamage()); });
         addPlannerProgressProperty("best cost REAL", [this] { return fullPrecision(getBestCost()); });
         addPlannerProgressProperty("ports searched INTEGER",
                                    [this] { return std::to_string(getPortsSearched()); });
         addPlannerProgressProperty("ports INTEGER", [this] { return std::to_string(getPortCount()); });
+    }
+
+    void MultiTargetInsertionPlanner::declareCount(const std::string &name,
+                                                   void (MultiTargetInsertionPlanner::*set)(unsigned),
+                                                   unsigned (MultiTargetInsertionPlanner::*get)() const, long long lo,
+                                                   long long hi)
+    {
+        detail::declareCountParameter(
+            params(), getName(), name, [this, set](unsigned value) { (this->*set)(value); },
+            [this, get] { return (this->*get)(); }, lo, hi);
     }
 
     MultiTargetInsertionPlanner::~MultiTargetInsertionPlanner()

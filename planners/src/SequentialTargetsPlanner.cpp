@@ -1,5 +1,7 @@
 #include "needleplan/planners/SequentialTargetsPlanner.h"
 
+#include "CountParameter.h"
+
 #include "needleplan/Limits.h"
 #include "needleplan/geometry/PointSteering.h"
 #include "needleplan/planners/MultiTargetGoal.h"
@@ -112,8 +114,9 @@ namespace needleplan
         specs_.directed = true;
         declareParam<double>("stage_time", this, &SequentialTargetsPlanner::setStageTime,
                              &SequentialTargetsPlanner::getStageTime, "0.:1.:10000.");
-        declareParam<unsigned>("tree_starts", this, &SequentialTargetsPlanner::setTreeStarts,
-                               &SequentialTargetsPlanner::getTreeStarts, "1:" + std::to_string(limit::kMaxTreeStarts));
+        detail::declareCountParameter(
+            params(), name, "tree_starts", [this](unsigned count) { setTreeStarts(count); },
+            [this] { return getTreeStarts(); }, 1, limit::kMaxTreeStarts);
         addPlannerProgressProperty("targets reached INTEGER", [this] { return std::to_string(getTargetsReached()); });
         addPlannerProgressProperty("tissue damage so far REAL", [this] { return fullPrecision(getTissueDamage()); });
         // OMPL's name for the best solution's cost: the damage once every target is reached.

@@ -225,11 +225,12 @@ TEST(PlannerContract, SetParamRefusesEveryValueOutsideItsRangeAndKeepsTheOldOne)
 {
     OmplProblem ompl(coarseExampleOne(), [](const ob::State *) { return true; });
     ob::ParamSet &params = ompl.planner->params();
-    // OMPL reads "-1" for an unsigned parameter as 4294967295: refused as too large.
+    // OMPL's own reading of an unsigned wraps ("-1" to 4294967295, "4294967296" to 0): each is
+    // read whole instead, and refused.
     const std::vector<std::pair<std::string, std::vector<std::string>>> refused = {
-        {"rotation_samples", {"0", "-1", "100001"}},
+        {"rotation_samples", {"0", "-1", "100001", "4294967297", "-4294967295", "31x", " 31", "3.5", ""}},
         {"beam_width", {"0", "-1", "1000001"}},
-        {"threads", {"-1", "257"}},
+        {"threads", {"-1", "257", "4294967296", "99999999999999999999"}},
         {"intermediate_turns", {"4", "-1"}},
         {"intermediate_rotations", {"0", "3601", "-1"}},
         {"port_grid_x", {"0", "-1", "1000001"}},

@@ -151,7 +151,7 @@ TEST(SequentialTargetsPlanner, SetParamRefusesValuesOutsideTheRanges)
     ob::ParamSet &params = planner.params();
     EXPECT_TRUE(params.setParam("tree_starts", "8"));
     EXPECT_TRUE(params.setParam("stage_time", "2.5"));
-    for (const char *bad : {"0", "-1", "100001"})
+    for (const char *bad : {"0", "-1", "100001", "4294967297", "8 "})
         EXPECT_FALSE(params.setParam("tree_starts", bad)) << bad;
     EXPECT_FALSE(params.setParam("stage_time", "-1"));
     EXPECT_EQ(planner.getTreeStarts(), 8u);

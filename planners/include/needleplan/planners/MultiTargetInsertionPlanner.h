@@ -216,6 +216,9 @@ namespace needleplan
 
     private:
         /** Builds the search from the problem definition; false (with an OMPL error) if unusable. */
+        /** Declares the count parameter \e name (a whole number in [\e lo, \e hi], read strictly). */
+        void declareCount(const std::string &name, void (MultiTargetInsertionPlanner::*set)(unsigned),
+                          unsigned (MultiTargetInsertionPlanner::*get)() const, long long lo, long long hi);
         bool prepare(ompl::base::PlannerStatus &failure);
         /** False, with \e failure INVALID_START or INVALID_GOAL and an error, if there is no
             port, a start state (the ports without a region) or a target lies outside the space's
