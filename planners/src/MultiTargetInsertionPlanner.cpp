@@ -312,29 +312,26 @@ namespace needleplan
 
     void MultiTargetInsertionPlanner::setPortGridX(unsigned nx)
     {
-        requireWithin("port_grid_x", nx, 1, (long long)limit::kMaxPorts);
-        if (portRegion_)
-        {
-            PortGrid region = *portRegion_;
-            region.nx = nx;
-            requireValidPorts(region);
-            portRegion_ = region;
-        }
-        gridX_ = nx;
-        resetSearch();
+        setPortCount("port_grid_x", &PortGrid::nx, gridX_, nx);
     }
 
     void MultiTargetInsertionPlanner::setPortGridY(unsigned ny)
     {
-        requireWithin("port_grid_y", ny, 1, (long long)limit::kMaxPorts);
+        setPortCount("port_grid_y", &PortGrid::ny, gridY_, ny);
+    }
+
+    void MultiTargetInsertionPlanner::setPortCount(const char *name, std::size_t PortGrid::*count, std::size_t &kept,
+                                                   unsigned value)
+    {
+        requireWithin(name, value, 1, (long long)limit::kMaxPorts);
         if (portRegion_)
         {
             PortGrid region = *portRegion_;
-            region.ny = ny;
+            region.*count = value;
             requireValidPorts(region);
             portRegion_ = region;
         }
-        gridY_ = ny;
+        kept = value;
         resetSearch();
     }
 

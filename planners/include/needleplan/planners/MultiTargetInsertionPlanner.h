@@ -216,6 +216,9 @@ namespace needleplan
 
     private:
         /** Builds the search from the problem definition; false (with an OMPL error) if unusable. */
+        /** Sets the port region's count \e count (and the kept one, \e kept) to \e value, for
+            parameter \e name: refused unless the region stays valid. */
+        void setPortCount(const char *name, std::size_t PortGrid::*count, std::size_t &kept, unsigned value);
         /** Declares the count parameter \e name (a whole number in [\e lo, \e hi], read strictly). */
         void declareCount(const std::string &name, void (MultiTargetInsertionPlanner::*set)(unsigned),
                           unsigned (MultiTargetInsertionPlanner::*get)() const, long long lo, long long hi);
