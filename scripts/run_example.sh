@@ -16,5 +16,5 @@ if [ "$status" -gt 2 ] || [ "$status" -eq 1 ]; then exit "$status"; fi
 /usr/bin/python3 scripts/plot_results.py --problem "$problem" --plan "$out/plan.json" --map "$out/map.csv" \
     --path "$out/path.csv" --out "$out" --slicer "$out/slicer"
 echo "plan, damage map and pictures: $out/{plan.json,map.csv,path.csv,min_damage_map.png,order_maps.png,needle_path_3d.png}"
-if [ -d "$out/slicer" ]; then echo "3D Slicer files (drag them into Slicer): $out/slicer/"; fi
+if [ "$status" -eq 0 ]; then echo "3D Slicer files (drag them into Slicer): $out/slicer/"; fi
 exit "$status"

@@ -18,6 +18,7 @@ add_library(needleplan_core
   plan/PlanWriter.cpp
   plan/ProblemReader.cpp
   plan/ProblemValidation.cpp
+  plan/CoordinateSystem.cpp
   plan/MeshReader.cpp
   plan/MeshWriter.cpp
   plan/PathResampling.cpp

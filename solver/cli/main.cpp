@@ -247,13 +247,22 @@ namespace
         }
     }
 
-    /** --slicer DIR: the plan's Slicer files, in a directory made if missing. */
+    /** --slicer DIR: the plan's Slicer files, in a directory made if missing, where an earlier
+        plan's are removed first; without a plan only that (a scene left beside no plan would
+        show a plan that is not this problem's). */
     void writeSlicerFiles(const Problem &problem, const Plan &plan, const std::string &directory)
     {
         std::error_code ec;
+        if (!plan.feasible)
+        {
+            if (std::filesystem::is_directory(directory, ec))
+                clearSlicerScene(directory);
+            return;
+        }
         std::filesystem::create_directories(directory, ec);
         if (ec || !std::filesystem::is_directory(directory))
             throw std::runtime_error(directory + ": cannot make the directory for the Slicer files");
+        clearSlicerScene(directory);
         writeSlicerScene(problem, plan, directory);
     }
 
@@ -298,7 +307,7 @@ namespace
             if (!path.flush())
                 throw std::runtime_error(o.pathPath + ": cannot write the tip path");
         }
-        if (!o.slicerDir.empty() && solution.plan.feasible)
+        if (!o.slicerDir.empty())
             writeSlicerFiles(problem, solution.plan, o.slicerDir);
         return solution.plan.feasible ? kExitPlanned : kExitNoPlan;
     }

@@ -219,6 +219,73 @@ namespace needleplan
             }
         }
 
+        /** The first \e bytes bytes of the file at \e path (fewer if it is shorter). */
+        std::string fileStart(const std::string &path, std::size_t bytes)
+        {
+            std::ifstream in(path, std::ios::binary);
+            std::string start(bytes, '\0');
+            in.read(start.data(), std::streamsize(start.size()));
+            start.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
+            return start;
+        }
+
+        /** The lines \e text begins with that begin with \e prefix (after blanks; blank lines
+            between them skipped), joined. */
+        std::string leadingLines(const std::string &text, const std::string &prefix)
+        {
+            std::istringstream lines(text);
+            std::string line, kept;
+            while (std::getline(lines, line))
+            {
+                const std::size_t start = line.find_first_not_of(" \t\r");
+                if (start == std::string::npos)
+                    continue;
+                if (line.compare(start, prefix.size(), prefix) != 0)
+                    break;
+                kept += line + '\n';
+            }
+            return kept;
+        }
+
+        /** The part of a model file where 3D Slicer writes and reads its SPACE tag. */
+        std::string coordinateSystemHeader(const std::string &path)
+        {
+            const std::string ext = lowerCase(std::filesystem::path(path).extension().string());
+            // The 80-byte header of a binary STL, or an ASCII STL's "solid" line.
+            constexpr std::size_t kStlHeaderBytes = 80;
+            if (ext == ".stl")
+            {
+                const std::string start = fileStart(path, kStlHeaderBytes);
+                return start.substr(0, start.find('\n'));
+            }
+            // A header is text lines; a megabyte holds any real one.
+            constexpr std::size_t kTextHeaderBytes = std::size_t(1) << 20;
+            if (ext == ".ply")
+            {
+                const std::string header = fileStart(path, kTextHeaderBytes);
+                std::istringstream lines(header.substr(0, header.find("end_header")));
+                std::string line, comments;
+                while (std::getline(lines, line))
+                    if (line.rfind("comment", 0) == 0)
+                        comments += line + '\n';
+                return comments;
+            }
+            if (ext == ".obj")
+                return leadingLines(fileStart(path, kTextHeaderBytes), "#");
+            return {};
+        }
+
+        /** \e import with the file's declared coordinate system converted into its frame: the
+            axis flip applied to the file's coordinates, before the scale (which it commutes
+            with) and the transform. */
+        MeshImport inImportFrame(const std::string &path, MeshImport import)
+        {
+            const std::optional<CoordinateSystem> declared = meshFileCoordinateSystem(path);
+            if (import.frame && declared && *declared != *import.frame)
+                import.transform = import.transform * Eigen::Vector4d(-1.0, -1.0, 1.0, 1.0).asDiagonal();
+            return import;
+        }
+
         MeshError unreadable(const std::string &path, const Assimp::Importer &importer)
         {
             std::string why = importer.GetErrorString();
@@ -229,7 +296,12 @@ namespace needleplan
         }
     }  // namespace
 
-    TriangleMesh readMeshFile(const std::string &path, const MeshImport &import)
+    std::optional<CoordinateSystem> meshFileCoordinateSystem(const std::string &path)
+    {
+        return declaredCoordinateSystem(coordinateSystemHeader(path));
+    }
+
+    TriangleMesh readMeshFile(const std::string &path, const MeshImport &requested)
     {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec))
@@ -246,6 +318,7 @@ namespace needleplan
         scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
         if (scene == nullptr)
             throw unreadable(path, importer);
+        const MeshImport import = inImportFrame(path, requested);
         MeshBuilder builder(path, import);
         builder.addNode(*scene, *scene->mRootNode, aiMatrix4x4(), false);
         if (const std::size_t unknown = builder.firstUnknown(); unknown < import.names.size())

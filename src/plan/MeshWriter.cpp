@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace needleplan
@@ -96,9 +97,38 @@ namespace needleplan
                 if ((t.array() < 0).any() || (t.array() >= n).any())
                     throw MeshError("mesh file '" + path + "': a triangle to write names no vertex");
         }
+
+        /** \e bytes of a binary PLY or STL file with \e space's tag where 3D Slicer reads it:
+            a comment line after the PLY header's format line, or the STL's 80-byte header. */
+        std::string withCoordinateSystem(std::string bytes, const std::string &format, CoordinateSystem space)
+        {
+            const std::string tag = coordinateSystemTag(space);
+            if (format == "plyb")
+            {
+                const std::size_t formatLine = bytes.find("\nformat ");
+                const std::size_t lineEnd = bytes.find('\n', formatLine + 1);
+                if (formatLine == std::string::npos || lineEnd == std::string::npos)
+                    throw MeshError("mesh file: assimp wrote a PLY header without a format line");
+                bytes.insert(lineEnd + 1, "comment " + tag + "\n");
+                return bytes;
+            }
+            constexpr std::size_t kStlHeaderBytes = 80;
+            std::string header = "needleplan output. " + tag;  // never "solid ...": that is ASCII STL
+            header.resize(kStlHeaderBytes, ' ');
+            if (bytes.size() < kStlHeaderBytes)
+                throw MeshError("mesh file: assimp wrote an STL file without its header");
+            bytes.replace(0, kStlHeaderBytes, header);
+            return bytes;
+        }
+
+        MeshError unwritable(const std::string &path, std::string why)
+        {
+            std::replace(why.begin(), why.end(), '\n', ' ');
+            return MeshError("mesh file '" + path + "': cannot be written" + (why.empty() ? "" : ": " + why));
+        }
     }  // namespace
 
-    void writeMeshFile(const TriangleMesh &mesh, const std::string &path)
+    void writeMeshFile(const TriangleMesh &mesh, const std::string &path, std::optional<CoordinateSystem> space)
     {
         const char *format = formatFor(path);
         if (format == nullptr)
@@ -106,11 +136,14 @@ namespace needleplan
         check(mesh, path);
         const std::unique_ptr<aiScene> scene = sceneOf(mesh);
         Assimp::Exporter exporter;
-        if (exporter.Export(scene.get(), format, path) != AI_SUCCESS)
-        {
-            std::string why = exporter.GetErrorString();
-            std::replace(why.begin(), why.end(), '\n', ' ');
-            throw MeshError("mesh file '" + path + "': cannot be written" + (why.empty() ? "" : ": " + why));
-        }
+        const aiExportDataBlob *blob = exporter.ExportToBlob(scene.get(), format);
+        if (blob == nullptr)
+            throw unwritable(path, exporter.GetErrorString());
+        std::string bytes(static_cast<const char *>(blob->data), blob->size);
+        if (space)
+            bytes = withCoordinateSystem(std::move(bytes), format, *space);
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        if (!out || !out.write(bytes.data(), std::streamsize(bytes.size())) || !out.flush())
+            throw unwritable(path, "");
     }
 }  // namespace needleplan

@@ -419,7 +419,7 @@ namespace needleplan
             return mesh;
         }
 
-        MeshObstacle readMesh(const Field &o, const std::filesystem::path &baseDirectory)
+        MeshObstacle readMesh(const Field &o, const std::filesystem::path &baseDirectory, CoordinateSystem frame)
         {
             const Field file = o.at("file");
             const std::string name = file.string();
@@ -431,7 +431,7 @@ namespace needleplan
             mesh.file = path.lexically_normal().string();
             try
             {
-                mesh.mesh = readMeshFile(mesh.file, {mesh.meshes, mesh.scale, mesh.transform, mesh.surface});
+                mesh.mesh = readMeshFile(mesh.file, {mesh.meshes, mesh.scale, mesh.transform, mesh.surface, frame});
             }
             catch (const UnknownMeshName &e)
             {
@@ -472,7 +472,7 @@ namespace needleplan
                 else if (type == "mesh")
                 {
                     o.object({"type", "file", "meshes", "scale", "transform", "surface", "name", "clearance"});
-                    problem.meshes.push_back(readMesh(o, baseDirectory));
+                    problem.meshes.push_back(readMesh(o, baseDirectory, problem.coordinateSystem));
                     names.meshes.push_back(o.path());
                 }
                 else

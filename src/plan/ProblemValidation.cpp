@@ -448,7 +448,8 @@ namespace needleplan
                 checkNumber("reference.independent_straight", *ref.independentStraight);
         }
 
-        /** The work budget: the first arcs the search would try, and the arcs towards waypoints. */
+        // The work budget: the first arcs the search would try, and the arcs towards waypoints.
+
         /** The sets of first arcs one search of \e n targets tries: one set per order, or per
             (first, second) pair of targets. */
         double firstArcSets(const Problem &p, std::size_t n)

@@ -363,10 +363,11 @@ namespace needleplan
         }
 
         /** One markup's members before its control points, in Slicer's order. */
-        ordered markupHeader(const char *type, CoordinateSystem frame, std::size_t points)
+        ordered markupHeader(const char *type, const std::string &name, CoordinateSystem frame, std::size_t points)
         {
             ordered m;
             m["type"] = type;
+            m["name"] = name;
             m["coordinateSystem"] = toString(frame);
             m["coordinateUnits"] = "mm";
             m["locked"] = true;
@@ -438,18 +439,6 @@ namespace needleplan
         }
     }  // namespace
 
-    const char *toString(CoordinateSystem frame)
-    {
-        return frame == CoordinateSystem::RAS ? "RAS" : "LPS";
-    }
-
-    Eigen::Vector3d convertCoordinates(const Eigen::Vector3d &p, CoordinateSystem from, CoordinateSystem to)
-    {
-        if (from == to)
-            return p;
-        return {-p.x(), -p.y(), p.z()};
-    }
-
     std::vector<MarkupsPoint> parseMarkupsPoints(const std::string &text, CoordinateSystem problemFrame,
                                                  const std::string &origin)
     {
@@ -511,7 +500,7 @@ namespace needleplan
     {
         if (points.size() < 2)
             throw std::invalid_argument("markups curve: needs at least 2 points");
-        ordered markup = markupHeader("Curve", frame, points.size());
+        ordered markup = markupHeader("Curve", name, frame, points.size());
         // Not read by Slicer 5 from this file (it keeps the curve type in the .mrml scene, and
         // draws a spline through the control points); written for readers that honour it.
         markup["curveType"] = "linear";
@@ -524,7 +513,8 @@ namespace needleplan
         return document(std::move(markup));
     }
 
-    std::string markupsPointListJson(const std::vector<MarkupsPoint> &points, CoordinateSystem frame)
+    std::string markupsPointListJson(const std::vector<MarkupsPoint> &points, CoordinateSystem frame,
+                                     const std::string &name)
     {
         if (points.empty())
             throw std::invalid_argument("markups point list: needs at least 1 point");
@@ -533,7 +523,7 @@ namespace needleplan
             if (p.label.empty() || !labels.insert(p.label).second)
                 throw std::invalid_argument("markups point list: label \"" + printable(p.label) +
                                             "\" is empty or repeated");
-        ordered markup = markupHeader("Fiducial", frame, points.size());
+        ordered markup = markupHeader("Fiducial", name, frame, points.size());
         markup["controlPoints"] = ordered::array();
         for (std::size_t i = 0; i < points.size(); ++i)
             markup["controlPoints"].push_back(controlPoint(i + 1, points[i].label, points[i].position, frame));
@@ -548,9 +538,9 @@ namespace needleplan
         writeText(path, markupsCurveJson(points, frame, name));
     }
 
-    void writeMarkupsPointList(const std::string &path, const std::vector<MarkupsPoint> &points,
-                               CoordinateSystem frame)
+    void writeMarkupsPointList(const std::string &path, const std::vector<MarkupsPoint> &points, CoordinateSystem frame,
+                               const std::string &name)
     {
-        writeText(path, markupsPointListJson(points, frame));
+        writeText(path, markupsPointListJson(points, frame, name));
     }
 }  // namespace needleplan

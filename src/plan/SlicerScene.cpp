@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 
 namespace needleplan
@@ -38,20 +39,56 @@ namespace needleplan
             return all;
         }
 
-        /** The port (each puncture's: "port 1", "port 2", ...), then the targets in their
-            numbering, labelled as the plan names them. */
+        std::string targetLabel(const Problem &problem, std::size_t i)
+        {
+            return i < problem.targetLabels.size() ? problem.targetLabels[i] : "target " + std::to_string(i + 1);
+        }
+
+        /** \e label, or where a point already has it, the first of "label (entry)",
+            "label (entry 2)", ... that none has: a point list's labels are unique. */
+        std::string unusedLabel(const std::string &label, const std::set<std::string> &used)
+        {
+            std::string candidate = label;
+            for (std::size_t k = 1; used.count(candidate) != 0; ++k)
+                candidate = label + " (entry" + (k == 1 ? "" : " " + std::to_string(k)) + ")";
+            return candidate;
+        }
+
+        /** The port (each puncture's: "port 1", "port 2", ...; made unique beside a target of
+            that label), then the targets in their numbering, labelled as the plan names them. */
         std::vector<MarkupsPoint> portAndTargets(const Problem &problem, const Plan &plan)
         {
+            std::set<std::string> used;
+            for (std::size_t i = 0; i < problem.targets.size(); ++i)
+                used.insert(targetLabel(problem, i));
             std::vector<MarkupsPoint> points;
             const std::vector<const Plan *> punctures = puncturesOf(plan);
             for (std::size_t k = 0; k < punctures.size(); ++k)
-                points.push_back(
-                    {punctures.size() == 1 ? "port" : "port " + std::to_string(k + 1), punctures[k]->port});
+            {
+                const std::string label =
+                    unusedLabel(punctures.size() == 1 ? "port" : "port " + std::to_string(k + 1), used);
+                used.insert(label);
+                points.push_back({label, punctures[k]->port});
+            }
             for (std::size_t i = 0; i < problem.targets.size(); ++i)
-                points.push_back({i < problem.targetLabels.size() ? problem.targetLabels[i]
-                                                                   : "target " + std::to_string(i + 1),
-                                  problem.targets[i]});
+                points.push_back({targetLabel(problem, i), problem.targets[i]});
             return points;
+        }
+
+        /** True if \e name is one writeSlicerScene() may write: path.mrk.json, path_<k>.mrk.json,
+            points.mrk.json, channel.ply or obstacle_<k>[_<name>].ply. */
+        bool isSceneFile(const std::string &name)
+        {
+            const auto numberedBetween = [&name](const std::string &prefix, const std::string &suffix) {
+                if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+                    name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+                    return false;
+                const std::string middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+                const std::size_t digits = middle.find_first_not_of("0123456789");
+                return digits != 0 && (digits == std::string::npos || middle[digits] == '_');
+            };
+            return name == slicer_files::kPath || name == slicer_files::kPoints || name == slicer_files::kChannel ||
+                   numberedBetween("path_", ".mrk.json") || numberedBetween("obstacle_", ".ply");
         }
     }  // namespace
 
@@ -101,6 +138,20 @@ namespace needleplan
         return std::max(0.5 * problem.needleDiameter, 0.25);
     }
 
+    void clearSlicerScene(const std::string &directory)
+    {
+        std::error_code ec;
+        std::vector<std::filesystem::path> stale;
+        for (const auto &entry : std::filesystem::directory_iterator(directory, ec))
+            if (entry.is_regular_file(ec) && isSceneFile(entry.path().filename().string()))
+                stale.push_back(entry.path());
+        if (ec)
+            throw std::runtime_error(directory + ": cannot list the directory of the Slicer files");
+        for (const std::filesystem::path &file : stale)
+            if (!std::filesystem::remove(file, ec) || ec)
+                throw std::runtime_error(file.string() + ": cannot remove the Slicer file of an earlier plan");
+    }
+
     void writeSlicerScene(const Problem &problem, const Plan &plan, const std::string &directory)
     {
         if (!plan.feasible)
@@ -112,14 +163,15 @@ namespace needleplan
             writeMarkupsCurve((dir / slicer_files::pathFile(k + 1, punctures.size())).string(),
                               slicerPathPoints(*punctures[k]), frame,
                               punctures.size() == 1 ? "needle path" : "needle path " + std::to_string(k + 1));
-        writeMarkupsPointList((dir / slicer_files::kPoints).string(), portAndTargets(problem, plan), frame);
+        writeMarkupsPointList((dir / slicer_files::kPoints).string(), portAndTargets(problem, plan), frame,
+                              "port and targets");
         std::vector<TriangleMesh> tubes;
         for (const Plan *puncture : punctures)
             for (const std::vector<Eigen::Vector3d> &line : channelCentreLines(*puncture))
                 tubes.push_back(tubeMesh(line, channelTubeRadius(problem)));
-        writeMeshFile(merged(tubes), (dir / slicer_files::kChannel).string());
+        writeMeshFile(merged(tubes), (dir / slicer_files::kChannel).string(), frame);
         for (std::size_t k = 0; k < problem.meshes.size(); ++k)
             writeMeshFile(problem.meshes[k].mesh,
-                          (dir / slicer_files::obstacleFile(k + 1, problem.meshes[k].traits.name)).string());
+                          (dir / slicer_files::obstacleFile(k + 1, problem.meshes[k].traits.name)).string(), frame);
     }
 }  // namespace needleplan

@@ -1307,6 +1307,17 @@ namespace
         EXPECT_EQ(run.exitCode, 0) << describe(run);
         for (const char *file : {"path.mrk.json", "points.mrk.json", "channel.ply"})
             EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+        // A later run into the same directory leaves no file of an earlier plan there (another
+        // puncture count's path), even when it finds no plan; the user's own files stay.
+        std::ofstream(dir / "path_2.mrk.json") << "{}";
+        std::ofstream(dir / "notes.txt") << "mine";
+        const fs::path none = freshPath("template_none.json");
+        std::ofstream(none) << readFile(problem).value().insert(1, R"("limits": {"max_insertion_length": 1},)");
+        const CliRun noPlan = runCli({"plan", none.string(), "--quiet", "--slicer", dir.string()});
+        EXPECT_EQ(noPlan.exitCode, 2) << describe(noPlan);
+        for (const char *file : {"path.mrk.json", "path_2.mrk.json", "points.mrk.json", "channel.ply"})
+            EXPECT_FALSE(fs::exists(dir / file)) << file;
+        EXPECT_TRUE(fs::exists(dir / "notes.txt"));
         const CliRun bad = runCli({"plan", problem.string(), "--quiet", "--slicer", "/proc/no/such/dir"});
         EXPECT_EQ(bad.exitCode, 1) << describe(bad);
         EXPECT_EQ(bad.err, "needleplan: error: /proc/no/such/dir: cannot make the directory for the Slicer files\n");

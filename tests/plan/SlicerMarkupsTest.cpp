@@ -315,16 +315,17 @@ TEST(SlicerMarkups, WritesTheFieldsSlicerNeeds)
         EXPECT_EQ(curve["markups"][0].at("curveType"), "linear");
         EXPECT_EQ(list["markups"][0]["controlPoints"][1].at("label"), "T1");
     }
-    // The members in the order Slicer 5 writes them.
+    // The members in the order Slicer 5 writes them, with the node's name (which Slicer reads
+    // where it is given, and otherwise takes from the file's name) after the type, as the schema has it.
     const nlohmann::ordered_json ordered =
-        nlohmann::ordered_json::parse(markupsPointListJson(points, CoordinateSystem::LPS));
+        nlohmann::ordered_json::parse(markupsPointListJson(points, CoordinateSystem::LPS, "port and targets"));
+    EXPECT_EQ(ordered["markups"][0].at("name"), "port and targets");
     std::vector<std::string> keys;
     for (const auto &item : ordered["markups"][0].items())
         keys.push_back(item.key());
-    EXPECT_EQ(keys, (std::vector<std::string>{"type", "coordinateSystem", "coordinateUnits", "locked",
-                                              "fixedNumberOfControlPoints", "labelFormat",
-                                              "lastUsedControlPointNumber", "controlPoints", "measurements",
-                                              "display"}));
+    EXPECT_EQ(keys, (std::vector<std::string>{"type", "name", "coordinateSystem", "coordinateUnits", "locked",
+                                              "fixedNumberOfControlPoints", "labelFormat", "lastUsedControlPointNumber",
+                                              "controlPoints", "measurements", "display"}));
     // Arrays of numbers on one line, as Slicer writes them.
     EXPECT_NE(markupsPointListJson(points, CoordinateSystem::LPS)
                 .find("\"orientation\": [-1.0, -0.0, -0.0, -0.0, -1.0, -0.0, 0.0, 0.0, 1.0]"),
@@ -592,6 +593,80 @@ TEST(TubeMesh, SharpBendsReversalsAndRepeatedPoints)
     EXPECT_THROW(tubeMesh({{0, 0, 0}, {0, 0, 1}}, 0.0), std::invalid_argument);
     EXPECT_THROW(tubeMesh({{0, 0, 0}, {0, 0, 1}}, r, 2), std::invalid_argument);
     EXPECT_THROW(tubeMesh({{0, 0, 0}, {0, 0, std::nan("")}}, r), std::invalid_argument);
+}
+
+TEST(MeshFiles, DeclareTheirCoordinateSystemAsSlicerReadsIt)
+{
+    // Slicer takes a model file without SPACE=... for LPS: a tagged file is placed as written.
+    const fs::path dir = scratch("space");
+    const TriangleMesh mesh = tubeMesh(sampledArc(40, 0.8, 1.0), 0.5, 16);
+    for (const char *name : {"channel.ply", "channel.stl"})
+        for (CoordinateSystem frame : {CoordinateSystem::RAS, CoordinateSystem::LPS})
+        {
+            SCOPED_TRACE(std::string(name) + " in " + toString(frame));
+            const std::string file = (dir / name).string();
+            writeMeshFile(mesh, file, frame);
+            EXPECT_EQ(meshFileCoordinateSystem(file), frame);
+            // The tag changes no vertex, and the file still reads as the same closed mesh.
+            const TriangleMesh back =
+                readMeshFile(file, {{}, 1.0, Eigen::Matrix4d::Identity(), MeshSurface::Solid, frame});
+            ASSERT_EQ(back.vertices.size(), mesh.vertices.size());
+            EXPECT_EQ(back.vertices.front(), mesh.vertices.front().cast<float>().cast<double>());
+        }
+    // Slicer reads the PLY tag from a comment: it follows the format line.
+    std::ifstream ply(dir / "channel.ply", std::ios::binary);
+    std::string header(200, '\0');
+    ply.read(&header[0], 200);
+    EXPECT_EQ(header.rfind("ply\nformat binary_little_endian 1.0\ncomment SPACE=LPS\n", 0), 0u);
+    // A binary STL's header must not begin with "solid", which marks an ASCII file.
+    std::ifstream stl(dir / "channel.stl", std::ios::binary);
+    std::string stlHeader(80, '\0');
+    stl.read(&stlHeader[0], 80);
+    EXPECT_EQ(stlHeader.rfind("needleplan output. SPACE=LPS", 0), 0u);
+    writeMeshFile(mesh, (dir / "untagged.ply").string());
+    EXPECT_EQ(meshFileCoordinateSystem((dir / "untagged.ply").string()), std::nullopt);
+    fs::remove_all(dir);
+}
+
+TEST(MeshFiles, AFileInAnotherCoordinateSystemIsConvertedIntoTheProblemsFirst)
+{
+    const fs::path dir = scratch("convert");
+    const std::string triangle = "v 1 2 3\nv 4 5 6\nv 7 8 10\nf 1 2 3\n";
+    // Each format where Slicer writes its tag: an STL's first line (or 80-byte header), a PLY
+    // comment, the comment lines an OBJ file begins with.
+    const std::vector<std::pair<std::string, std::string>> files{
+        {"lps.obj", "# 3D Slicer output. SPACE=LPS\n\n" + triangle},
+        {"lps.stl", "solid 3D Slicer output. SPACE=LPS\nfacet normal 0 0 1\nouter loop\nvertex 1 2 3\n"
+                    "vertex 4 5 6\nvertex 7 8 10\nendloop\nendfacet\nendsolid\n"},
+        {"lps.ply", "ply\nformat ascii 1.0\ncomment SPACE=LPS\nelement vertex 3\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "end_header\n1 2 3\n4 5 6\n7 8 10\n3 0 1 2\n"}};
+    Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+    shift(0, 3) = 100.0;
+    for (const auto &[name, text] : files)
+    {
+        SCOPED_TRACE(name);
+        const std::string file = (dir / name).string();
+        std::ofstream(file) << text;
+        EXPECT_EQ(meshFileCoordinateSystem(file), CoordinateSystem::LPS);
+        const MeshImport intoRas{{}, 2.0, shift, MeshSurface::Shell, CoordinateSystem::RAS};
+        // x and y negated first, then scaled and moved: (-1, -2, 3) * 2 + (100, 0, 0).
+        const TriangleMesh ras = readMeshFile(file, intoRas);
+        ASSERT_EQ(ras.vertices.size(), 3u);
+        EXPECT_EQ(ras.vertices.front(), Eigen::Vector3d(98, -4, 6));
+        // Read into LPS, or without a frame, the numbers are the file's.
+        MeshImport intoLps = intoRas;
+        intoLps.frame = CoordinateSystem::LPS;
+        EXPECT_EQ(readMeshFile(file, intoLps).vertices.front(), Eigen::Vector3d(102, 4, 6));
+        intoLps.frame.reset();
+        EXPECT_EQ(readMeshFile(file, intoLps).vertices.front(), Eigen::Vector3d(102, 4, 6));
+    }
+    // The tag only where Slicer writes it: a comment after an OBJ's first vertex is no header.
+    const std::string late = (dir / "late.obj").string();
+    std::ofstream(late) << "v 1 2 3\n# SPACE=LPS\nv 4 5 6\nv 7 8 10\nf 1 2 3\n";
+    EXPECT_EQ(meshFileCoordinateSystem(late), std::nullopt);
+    EXPECT_EQ(declaredCoordinateSystem("SPACE=RAS and SPACE=LPS"), CoordinateSystem::RAS);  // Slicer's precedence
+    fs::remove_all(dir);
 }
 
 TEST(TubeMesh, WritesPlyAndStlThatReadBack)

@@ -139,6 +139,86 @@ TEST(SlicerScene, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
     EXPECT_DOUBLE_EQ(channelTubeRadius(problem), 0.635);
 }
 
+TEST(SlicerScene, NamesItsMarkupsAndKeepsThePortsLabelApartFromATargets)
+{
+    // A target may be called "port": the point list's labels must stay unique.
+    const std::string text = R"({"needle": {"radius": 1.5}, "targets": [[0.3, 0.65, 1.5], [0.4, 0.3, 1.4]],
+        "ports": {"x": [0, 1], "y": [0, 1], "z": 0, "grid": [3, 3]}, "search": {"rotation_samples": 36}})";
+    Problem problem = parseProblem(text, "p.json");
+    problem.targetLabels = {"port", "port (entry)"};
+    const Plan plan = solveProblem(problem).plan;
+    ASSERT_TRUE(plan.feasible) << plan.reason;
+    const std::filesystem::path dir = freshDirectory("labels");
+    writeSlicerScene(problem, plan, dir.string());
+    const json list = readJsonFile(dir / slicer_files::kPoints).at("markups").at(0);
+    EXPECT_EQ(list.at("name"), "port and targets");
+    std::vector<std::string> labels;
+    for (const json &c : list.at("controlPoints"))
+        labels.push_back(c.at("label"));
+    EXPECT_EQ(labels, std::vector<std::string>({"port (entry 2)", "port", "port (entry)"}));
+    EXPECT_EQ(readJsonFile(dir / slicer_files::kPath).at("markups").at(0).at("name"), "needle path");
+    // The meshes say which frame they are in, so Slicer does not take them for LPS.
+    EXPECT_EQ(meshFileCoordinateSystem((dir / slicer_files::kChannel).string()), CoordinateSystem::RAS);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SlicerScene, APlanAvoidsAnOrganSavedBySlicerInLpsWhereSlicerShowsIt)
+{
+    // Example 1's targets; a cube 0.1 wide on the middle of the unobstructed plan's first
+    // insertion, saved as Slicer saves models: in LPS, tagged SPACE=LPS. The problem is in RAS.
+    const std::string base = R"({"needle": {"radius": 1.5, "diameter": 0.01},
+        "targets": [[0.3, 0.65, 1.5], [0.4, 0.3, 1.4], [0.1, 0.5, 1.6]],
+        "ports": {"x": [0, 1], "y": [0, 1], "z": 0, "grid": [5, 5]}, "search": {"rotation_samples": 61})";
+    const Plan free = solveProblem(parseProblem(base + "}", "p.json")).plan;
+    ASSERT_TRUE(free.feasible) << free.reason;
+    const std::vector<Eigen::Vector3d> first = channelCentreLines(free).front();
+    const Eigen::Vector3d centre = first[first.size() / 2];
+    const std::filesystem::path dir = freshDirectory("lps_organ");
+    std::ofstream obj(dir / "organ.obj");
+    obj << "# 3D Slicer output. SPACE=LPS\n";
+    for (int corner = 0; corner < 8; ++corner)
+    {
+        const Eigen::Vector3d ras =
+            centre + 0.05 * Eigen::Vector3d(corner & 4 ? 1 : -1, corner & 2 ? 1 : -1, corner & 1 ? 1 : -1);
+        obj << "v " << -ras.x() << " " << -ras.y() << " " << ras.z() << "\n";  // LPS
+    }
+    obj << "f 1 3 7\nf 1 7 5\nf 2 6 8\nf 2 8 4\nf 1 5 6\nf 1 6 2\nf 3 4 8\nf 3 8 7\nf 1 2 4\nf 1 4 3\n"
+           "f 5 7 8\nf 5 8 6\n";
+    obj.close();
+    const std::string problemFile = (dir / "problem.json").string();
+    std::ofstream(problemFile) << base << R"(, "obstacles": [{"type": "mesh", "file": "organ.obj"}]})";
+    const Plan plan = solveProblem(readProblemFile(problemFile)).plan;
+    ASSERT_TRUE(plan.feasible) << plan.reason;
+    EXPECT_GT(plan.tissueDamage, free.tissueDamage);  // the cube was in the way where it belongs
+    // The replay reads the tag itself: the plan keeps clear of the cube where Slicer shows it.
+    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
+    EXPECT_TRUE(report.ok) << report.summary();
+    const replay::Report unobstructed =
+        testing_support::replayLibraryPlan(free, replay::worldFromProblemFile(problemFile));
+    EXPECT_FALSE(unobstructed.ok);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SlicerScene, AnEarlierPlansFilesAreRemovedAndNoOthers)
+{
+    const std::filesystem::path dir = freshDirectory("stale");
+    const std::vector<std::string> ours{"path.mrk.json", "path_1.mrk.json", "path_12.mrk.json",      "points.mrk.json",
+                                        "channel.ply",   "obstacle_3.ply",  "obstacle_2_urethra.ply"};
+    const std::vector<std::string> theirs{"path_.mrk.json",      "path_x.mrk.json", "obstacle_.ply", "obstacle_x.ply",
+                                          "points.mrk.json.bak", "scene.mrml",      "channel.stl",   "path_1.json"};
+    for (const std::vector<std::string> *names : {&ours, &theirs})
+        for (const std::string &name : *names)
+            std::ofstream(dir / name) << "x";
+    std::filesystem::create_directory(dir / "obstacle_4.ply");  // a directory is no file of ours
+    clearSlicerScene(dir.string());
+    for (const std::string &name : ours)
+        EXPECT_FALSE(std::filesystem::exists(dir / name)) << name;
+    for (const std::string &name : theirs)
+        EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+    EXPECT_TRUE(std::filesystem::is_directory(dir / "obstacle_4.ply"));
+    std::filesystem::remove_all(dir);
+}
+
 TEST(SlicerScene, AnObstaclesFileNameStaysShortAndSafeWhateverItsName)
 {
     EXPECT_EQ(slicer_files::obstacleFile(2, "prostate gland"), "obstacle_2_prostate_gland.ply");

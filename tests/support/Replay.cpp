@@ -251,6 +251,35 @@ namespace replay
             return triangles;
         }
 
+        /** "RAS" or "LPS" if the model file declares it as 3D Slicer does (SPACE=... in an STL's
+            first line or 80-byte header, a PLY header's comment, an OBJ's leading comments), else "". */
+        std::string declaredSpace(const std::string &path)
+        {
+            std::ifstream in(path, std::ios::binary);
+            std::string header;
+            std::string line;
+            const bool stl = endsWith(path, ".stl") || endsWith(path, ".STL");
+            const bool ply = endsWith(path, ".ply") || endsWith(path, ".PLY");
+            const bool obj = endsWith(path, ".obj") || endsWith(path, ".OBJ");
+            if (stl)
+            {
+                header.resize(80);
+                in.read(&header[0], 80);
+                header = header.substr(0, header.find('\n'));
+            }
+            while ((ply || obj) && std::getline(in, line) && line.rfind("end_header", 0) != 0)
+            {
+                if (obj && !line.empty() && line[0] != '#')
+                    break;
+                if ((ply && line.rfind("comment", 0) == 0) || obj)
+                    header += line;
+            }
+            for (const char *space : {"RAS", "LPS"})
+                if (header.find(std::string("SPACE=") + space) != std::string::npos)
+                    return space;
+            return "";
+        }
+
         /** A piece of channel: cut by one insert from a start frame. */
         struct Piece
         {
@@ -782,7 +811,11 @@ namespace replay
                 std::vector<Eigen::Vector3d> triangles =
                     readTriangles(file.front() == '/' ? file : baseDirectory + "/" + file,
                                   o.value("meshes", std::vector<std::string>{}));
-                // p = T (s p_file)
+                // p = T (s F p_file), F turning a file that declares another frame into the problem's
+                const std::string fileSpace = declaredSpace(file.front() == '/' ? file : baseDirectory + "/" + file);
+                if (!fileSpace.empty() && fileSpace != problem.value("frame", std::string("RAS")))
+                    for (Eigen::Vector3d &v : triangles)
+                        v = Eigen::Vector3d(-v.x(), -v.y(), v.z());
                 const double scale = o.value("scale", 1.0);
                 Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
                 if (o.contains("transform"))

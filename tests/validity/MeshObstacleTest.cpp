@@ -17,6 +17,7 @@
 #include <random>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <thread>
@@ -153,6 +154,26 @@ TEST(MeshObstacle, AnUnknownNameListsTheFilesNames)
               "p.json: field 'obstacles[0].meshes[0]': mesh file '" + file("two_zones.gltf") +
                   "': has no mesh or node named 'zone_X' (it has 'gland', 'zone_L', 'meshes[0]', 'zone_R', "
                   "'zone_R_mesh')");
+}
+
+TEST(MeshObstacle, AModelFileSlicerTaggedLpsLiesWhereSlicerShowsIt)
+{
+    // 3D Slicer saves models in LPS and says so in the file (SPACE=LPS): in a problem in RAS
+    // (the default) the cube [0, 1]^3 of the file is [-1, 0] x [-1, 0] x [0, 1].
+    const auto dir = std::filesystem::temp_directory_path() / "needleplan_mesh_space";
+    std::filesystem::create_directories(dir);
+    std::ifstream cube(kData + "/unit_cube.obj");
+    const std::string tagged = (dir / "cube_lps.obj").string();
+    std::ofstream(tagged) << "# 3D Slicer output. SPACE=LPS\n" << cube.rdbuf();
+    const std::string obstacle = R"({"type": "mesh", "file": ")" + tagged + "\"}";
+    EXPECT_EQ(message(obstacle, "[-0.5, -0.5, 0.5]"),
+              "p.json: field 'targets[0] (-0.5, -0.5, 0.5)': lies inside obstacles[0]");
+    EXPECT_EQ(message(obstacle, "[0.5, 0.5, 0.5]"), "no error");
+    EXPECT_EQ(read(obstacle).meshes[0].mesh.bounds().min, Eigen::Vector3d(-1, -1, 0));
+    // In a problem in LPS its coordinates are the file's.
+    const Problem lps = parseProblem("{\"frame\": \"LPS\", " + problemText(obstacle).substr(1), "p.json", kData);
+    EXPECT_EQ(lps.meshes[0].mesh.bounds().min, Eigen::Vector3d(0, 0, 0));
+    std::filesystem::remove_all(dir);
 }
 
 TEST(MeshObstacle, ScaleThenTransformPlaceTheMesh)

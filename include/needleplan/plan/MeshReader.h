@@ -2,9 +2,11 @@
 #define NEEDLEPLAN_PLAN_MESH_READER_H
 
 #include "needleplan/geometry/TriangleMesh.h"
+#include "needleplan/plan/CoordinateSystem.h"
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,10 +50,22 @@ namespace needleplan
         Eigen::Matrix4d transform{Eigen::Matrix4d::Identity()};
         /** \brief Solid: the surface must be closed; Shell: it may be open. */
         MeshSurface surface{MeshSurface::Solid};
+        /** \brief The frame to read into (the problem's): a file that declares its coordinate
+            system as 3D Slicer writes it (meshFileCoordinateSystem()) is converted from it into
+            this one first, before the scale and the transform. Unset, or a file that declares
+            none: the file's coordinates are taken as they are. */
+        std::optional<CoordinateSystem> frame;
     };
 
+    /** \brief The coordinate system a model file declares as 3D Slicer writes and reads it:
+        "SPACE=RAS" or "SPACE=LPS" in an STL file's header (its first 80 bytes, or an ASCII
+        file's first line), in a comment of a PLY header, or in the comment lines an OBJ file
+        begins with; none for another format or without the tag. */
+    std::optional<CoordinateSystem> meshFileCoordinateSystem(const std::string &path);
+
     /** \brief Reads a triangle mesh (STL, OBJ, PLY, glTF/GLB or any format assimp reads) with
-        every node transform applied, then \e import's scale and transform, and coincident
+        every node transform applied, converted into \e import's frame where the file declares
+        its own, then \e import's scale and transform, and coincident
         vertices merged. Throws UnknownMeshName for a name of \e import not in the file, and
         MeshError for a missing or unreadable file, a file (or selection) without triangles, a
         non-finite vertex, or, for a solid, a surface that is not closed. */

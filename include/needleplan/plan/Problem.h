@@ -7,7 +7,7 @@
 #include "needleplan/plan/ClinicalLimits.h"
 #include "needleplan/plan/PortGrid.h"
 #include "needleplan/plan/PublishedReference.h"
-#include "needleplan/plan/SlicerMarkups.h"
+#include "needleplan/plan/CoordinateSystem.h"
 #include "needleplan/search/SearchSettings.h"
 
 #include <Eigen/Core>

@@ -1,6 +1,8 @@
 #ifndef NEEDLEPLAN_PLAN_SLICER_MARKUPS_H
 #define NEEDLEPLAN_PLAN_SLICER_MARKUPS_H
 
+#include "needleplan/plan/CoordinateSystem.h"
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -16,22 +18,6 @@
 
 namespace needleplan
 {
-    /** \brief A patient coordinate system of Slicer: RAS (x right, y anterior, z superior),
-        Slicer's world frame, or LPS (x left, y posterior, z superior), DICOM's. LPS is RAS with
-        x and y negated. */
-    enum class CoordinateSystem
-    {
-        RAS,
-        LPS
-    };
-
-    /** \brief "RAS" or "LPS", as markups files spell them. */
-    const char *toString(CoordinateSystem frame);
-
-    /** \brief \e p, given in \e from, expressed in \e to (x and y negated when they differ, which
-        is exact: a round trip gives back the same bits). */
-    Eigen::Vector3d convertCoordinates(const Eigen::Vector3d &p, CoordinateSystem from, CoordinateSystem to);
-
     /** \brief Raised for a markups file or a selection that cannot be used; what() is one line
         naming the file and the field. */
     class MarkupsError : public std::runtime_error
@@ -75,8 +61,9 @@ namespace needleplan
 
     /** \brief A markups document (JSON text, as Slicer 5 writes it) holding one Curve through
         \e points, given in \e frame and written in it (coordinateSystem = \e frame), labelled
-        "NAME-1", "NAME-2", ... The curve's curveType is written as "linear" so that readers
-        honouring it draw the polyline through the points; Slicer 5 itself keeps the curve type
+        "NAME-1", "NAME-2", ..., and named NAME (the name Slicer gives the node). The curve's
+        curveType is written as "linear" so that readers honouring it draw the polyline through
+        the points; Slicer 5 itself keeps the curve type
         in the scene (.mrml), not in this file, and draws a spline through the control points,
         which is why the caller passes densely resampled points (PathResampling.h). Throws
         std::invalid_argument for a non-finite position or fewer than 2 points. */
@@ -84,18 +71,19 @@ namespace needleplan
                                  const std::string &name = "path");
 
     /** \brief A markups document (JSON text, as Slicer 5 writes it) holding one point list
-        (type Fiducial) of \e points with their labels, given in \e frame and written in it.
-        Throws std::invalid_argument for a non-finite position, no points, or an empty or
-        repeated label (the reader refuses them). */
-    std::string markupsPointListJson(const std::vector<MarkupsPoint> &points, CoordinateSystem frame);
+        (type Fiducial) named \e name of \e points with their labels, given in \e frame and
+        written in it. Throws std::invalid_argument for a non-finite position, no points, or an
+        empty or repeated label (the reader refuses them). */
+    std::string markupsPointListJson(const std::vector<MarkupsPoint> &points, CoordinateSystem frame,
+                                     const std::string &name = "points");
 
     /** \brief Writes markupsCurveJson() to \e path; throws std::runtime_error if it cannot. */
     void writeMarkupsCurve(const std::string &path, const std::vector<Eigen::Vector3d> &points,
                            CoordinateSystem frame, const std::string &name = "path");
 
     /** \brief Writes markupsPointListJson() to \e path; throws std::runtime_error if it cannot. */
-    void writeMarkupsPointList(const std::string &path, const std::vector<MarkupsPoint> &points,
-                               CoordinateSystem frame);
+    void writeMarkupsPointList(const std::string &path, const std::vector<MarkupsPoint> &points, CoordinateSystem frame,
+                               const std::string &name = "points");
 }  // namespace needleplan
 
 #endif

@@ -42,13 +42,22 @@ namespace needleplan
     /** \brief Writes a feasible \e plan of \e problem for 3D Slicer into the existing directory
         \e directory (docs/format.md, "3D Slicer files"), in the problem's coordinate system:
         the path as a markups curve (slicer_files::pathFile(): one per puncture), the port (each
-        puncture's) and the targets, by label, as a point list (kPoints), the channels of every
+        puncture's, labelled "port" or "port k", with " (entry)" added beside a target of that
+        label) and the targets, by label, as a point list (kPoints), the channels of every
         puncture as a closed tube mesh (kChannel, binary PLY), and each
         mesh obstacle as it was read (selected, scaled and transformed; obstacleFile(), binary PLY),
+        the meshes tagged with the coordinate system as Slicer reads it (writeMeshFile()),
         for Slicer and for the pictures.
         Throws std::runtime_error naming the file that cannot be written, std::invalid_argument
         for an infeasible plan. */
     void writeSlicerScene(const Problem &problem, const Plan &plan, const std::string &directory);
+
+    /** \brief Removes from \e directory every file writeSlicerScene() may write (path.mrk.json,
+        path_<k>.mrk.json, points.mrk.json, channel.ply, obstacle_<k>[_<name>].ply), and no
+        other: the CLI calls it first, so that no file of an earlier plan (another puncture
+        count, another obstacle) is left beside the new plan's, or beside no plan. Throws
+        std::runtime_error naming a file that cannot be removed. */
+    void clearSlicerScene(const std::string &directory);
 }  // namespace needleplan
 
 #endif
