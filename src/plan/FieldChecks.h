@@ -14,6 +14,10 @@ namespace needleplan::detail
 {
     /** \e v with up to 12 significant digits, as errors print numbers. */
     std::string formatNumber(double v);
+    /** \e v for an error that says it exceeds a limit: formatNumber(), or the fewest digits
+        (up to 17) that read back as \e v where 12 would read back as another double, which
+        could be the limit itself (1000000000001 would print as 1e+12). */
+    std::string formatBeyondLimit(double v);
 
     /** "(x, y, z)", as errors print points. */
     std::string formatPoint(const Eigen::Vector3d &p);

@@ -196,7 +196,12 @@ namespace needleplan
             if (ply && end == std::string::npos)
                 throw MeshError("mesh file '" + path + "': cannot be read: a PLY header without end_header");
             if (ply)
-                requireRoomForElements(path, header.substr(0, end), end);
+            {
+                // The body starts after the end_header line.
+                const std::size_t lineEnd = header.find('\n', end);
+                requireRoomForElements(path, header.substr(0, end),
+                                       lineEnd == std::string::npos ? header.size() : lineEnd + 1);
+            }
         }
 
         /** The file's own data, before assimp's post-processing, which crashes on some broken

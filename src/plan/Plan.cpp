@@ -30,6 +30,14 @@ namespace needleplan
                 return 0.0;
             return u >= endParam(a) ? a.straight : (u - a.arc.angle) * a.arc.radius;
         }
+
+        /** The spin that undoes \e spin, in (-pi, pi]: its opposite, exactly (docs/format.md);
+            wrapToPi() would pass it through [0, 2 pi) and lose its last bits. */
+        double spinBack(double spin)
+        {
+            const double back = -spin;
+            return back > -kPi && back <= kPi ? back : wrapToPi(back);
+        }
     }  // namespace
 
     Plan Plan::fromChain(const InsertionChain &chain)
@@ -76,7 +84,7 @@ namespace needleplan
                         throw std::logic_error("Plan::fromChain: an arc starts on an arc the needle cannot retract to");
                     const ChainArc &on = chain.arcs[std::size_t(tip.current)];
                     retractAlong(on, tip.offset, 0.0);
-                    spin(wrapToPi(-on.spin));
+                    spin(spinBack(on.spin));
                     tip = {on.startsOn, on.turnParam};
                 }
                 if (next.turnParam > tip.offset + 1e-12)

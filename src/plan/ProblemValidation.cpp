@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace needleplan
@@ -21,6 +22,19 @@ namespace needleplan
             out.precision(12);
             out << v;
             return out.str();
+        }
+
+        std::string formatBeyondLimit(double v)
+        {
+            std::string text = formatNumber(v);
+            for (int digits = 13; digits <= 17 && std::isfinite(v) && std::strtod(text.c_str(), nullptr) != v; ++digits)
+            {
+                std::ostringstream out;
+                out.precision(digits);
+                out << v;
+                text = out.str();
+            }
+            return text;
         }
 
         std::string formatPoint(const Eigen::Vector3d &p)
@@ -38,7 +52,8 @@ namespace needleplan
             if (!std::isfinite(v))
                 failField(path, "must be a finite number");
             if (std::abs(v) > limit::kMaxMagnitude)
-                failField(path, "must be within +-" + formatNumber(limit::kMaxMagnitude) + ", not " + formatNumber(v));
+                failField(path,
+                          "must be within +-" + formatNumber(limit::kMaxMagnitude) + ", not " + formatBeyondLimit(v));
         }
 
         void checkPositive(const std::string &path, double v)
@@ -188,10 +203,12 @@ namespace needleplan
                 const std::string depths = "search.intermediate_depths";
                 checkEntries(depths, p.intermediateDepths.size(), 1, limit::kMaxIntermediateDepths);
                 checkNumbers(depths, p.intermediateDepths);
+                // A template's depths are along its normal, from its plane (ports has no z there).
+                const std::string skin =
+                    isIdentityFrame(p.portFrame) ? "ports.z = " + formatNumber(p.ports.z) : "the template's plane, 0";
                 for (std::size_t i = 0; i < p.intermediateDepths.size(); ++i)
                     if (!(p.intermediateDepths[i] > p.ports.z))
-                        failField(indexed(depths, i),
-                                  "must lie below the skin (z > ports.z = " + formatNumber(p.ports.z) + ")");
+                        failField(indexed(depths, i), "must lie below the skin (z > " + skin + ")");
             }
             checkInteger("search.beam_width", (unsigned long long)p.beamWidth, 1, limit::kMaxBeamWidth);
             checkInteger("search.max_punctures", (unsigned long long)p.maxPunctures, 1, limit::kMaxPunctures);
@@ -403,7 +420,7 @@ namespace needleplan
                 checkPositive(path, *degrees);
                 if (*degrees > limit::kMaxLimitAngleDeg)
                     failField(path, "must be at most " + formatNumber(limit::kMaxLimitAngleDeg) + " degrees, not " +
-                                        formatNumber(*degrees));
+                                        detail::formatBeyondLimit(*degrees));
             };
             auto length = [](const char *key, const std::optional<double> &value) {
                 if (value)
@@ -450,13 +467,13 @@ namespace needleplan
 
         // The work budget: the first arcs the search would try, and the arcs towards waypoints.
 
-        /** The sets of first arcs one search of \e n targets tries: one set per order, or per
-            (first, second) pair of targets. */
+        /** The sets of first arcs one search of \e n targets tries: one set per order (n!), or
+            per (first, second) pair of targets (n (n - 1)). */
         double firstArcSets(const Problem &p, std::size_t n)
         {
             double orders = n > 1 ? double(n) * double(n - 1) : 1.0;
             if (orderSearchFor(n, p.orderSearch, p.intermediateTurns) == OrderSearch::Exhaustive)
-                for (std::size_t i = 3; i <= n; ++i)
+                for (std::size_t i = 2; i + 2 <= n; ++i)  // the (n - 2)! orders of the rest
                     orders *= double(i);
             return orders;
         }

@@ -1526,8 +1526,10 @@ namespace
     TEST(ConstantCurvature, ReproducesThePaperModelsResultsBitForBit)
     {
         // tests/data/golden holds the plan files, and fingerprints of the damage maps, that the
-        // command line wrote for these problems before bounded curvature existed. The paper's
-        // model (steering absent, or "constant_curvature") must still write exactly those bytes.
+        // command line wrote for these problems before bounded curvature existed (with each spin
+        // back since written as the exact negation of the spin it undoes, not wrapped round to
+        // within a bit of it). The paper's model (steering absent, or "constant_curvature") must
+        // still write exactly those bytes.
         const std::string source = NEEDLEPLAN_SOURCE_DIR;
         std::map<std::string, std::string> maps;
         std::ifstream list(source + "/tests/data/golden/maps.fnv1a");

@@ -28,6 +28,41 @@ TEST(ProblemReader, ReadsThePaperExamples)
     EXPECT_EQ(two.spheres[0].radius, 0.15);
 }
 
+TEST(ProblemReader, TheWorkBudgetCountsTheFirstArcsOfEveryOrder)
+{
+    // The exhaustive search (automatic up to 5 targets) tries N first arcs per port and order:
+    // 3 targets have 6 orders, 4 have 24, and branch and bound starts from the 12 (first,
+    // second) pairs of 4. 1000 x 1000 ports: at most 2e9 first arcs.
+    auto message = [](std::size_t targets, long long rotations, const std::string &search = "") {
+        std::string points;
+        for (std::size_t i = 0; i < targets; ++i)
+            points += (i ? ", [0." : "[0.") + std::to_string(i + 1) + ", 0.5, 1]";
+        const std::string text = R"({"needle": {"radius": 1}, "targets": [)" + points +
+                                 R"(], "ports": {"x": [0, 1], "y": [0, 1], "z": 0, "grid": [1000, 1000]},
+            "search": {"rotation_samples": )" +
+                                 std::to_string(rotations) + search + "}}";
+        try
+        {
+            parseProblem(text, "p.json");
+        }
+        catch (const ProblemError &e)
+        {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(message(3, 333), "no error");  // 6 x 1e6 x 333 = 1.998e9
+    EXPECT_EQ(
+        message(3, 334).rfind("p.json: field 'search.rotation_samples': the search would try 2004000000 first arcs", 0),
+        0u);
+    EXPECT_EQ(message(4, 83), "no error");  // 24 x 1e6 x 83 = 1.992e9
+    EXPECT_EQ(
+        message(4, 84).rfind("p.json: field 'search.rotation_samples': the search would try 2016000000 first arcs", 0),
+        0u);
+    EXPECT_EQ(message(4, 166, R"(, "order_search": "branch_and_bound")"), "no error");  // 12 pairs
+    EXPECT_NE(message(4, 167, R"(, "order_search": "branch_and_bound")"), "no error");
+}
+
 TEST(ProblemReader, ErrorsNameTheField)
 {
     const std::string base = R"("targets": [[0.5, 0.5, 1]], "ports": {"x": [0, 1], "y": [0, 1], "z": 0,
@@ -53,6 +88,11 @@ TEST(ProblemReader, ErrorsNameTheField)
     EXPECT_EQ(message("\"needle\": {\"r\\nx\u202ey\u00fc\": 1}"),
               "p.json: unknown field 'needle.r\\nx\\u202Ey\u00fc'");
     EXPECT_EQ(message(R"("needle": {})"), "p.json: missing field 'needle.radius'");
+    // A value just beyond a limit is printed so that it is not the limit.
+    EXPECT_EQ(message(R"("needle": {"radius": 1000000000001})"),
+              "p.json: field 'needle.radius': must be within +-1e+12, not 1000000000001");
+    EXPECT_EQ(message(R"("needle": {"radius": 1}, "limits": {"max_arc_angle_deg": 180.0000000001})"),
+              "p.json: field 'limits.max_arc_angle_deg': must be at most 180 degrees, not 180.0000000001");
     EXPECT_EQ(message(R"("needle": {"radius": 1e999})"),
               "p.json: field 'needle.radius': must be a finite number (number overflow parsing '1e999')");
 }

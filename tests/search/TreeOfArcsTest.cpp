@@ -28,6 +28,13 @@ TEST(TreeOfArcs, ExampleOneBranchesTwiceFromTheFirstArcWithLessDamage)
     EXPECT_EQ(chain.parent(1), 0);
     EXPECT_EQ(chain.parent(2), 0);
     EXPECT_EQ(tree.turns, 3);  // two spins and the spin back past the second arc's
+    // The spin back is the second arc's spin negated, to the bit (docs/format.md, "Plan").
+    std::vector<double> spins;
+    for (const PlanStep &step : tree.steps)
+        if (step.action == PlanStep::Action::Spin)
+            spins.push_back(step.value);
+    ASSERT_EQ(spins.size(), 3u);
+    EXPECT_EQ(spins[1], -spins[0]);
     const replay::Report report =
         replayLibraryPlan(tree, replay::worldFromProblemFile(examplePath("paper_example1.json")));
     EXPECT_TRUE(report.ok) << report.summary();

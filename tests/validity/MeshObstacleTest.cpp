@@ -443,7 +443,7 @@ TEST(MeshObstacle, BrokenFilesAreOneLineErrorsAsShellsAndSolids)
         {"broken_nan_vertex.obj", "has a non-finite vertex"},
         {"broken_index_out_of_range.ply", "cannot be read: "},
         {"broken_huge_element_count.ply", "cannot be read: its PLY header declares 2000000012 elements, more than "
-                                          "the 203 bytes after it can hold"},
+                                          "the 192 bytes after it can hold"},
     };
     for (const auto &[name, why] : broken)
         for (const std::string surface : {"solid", "shell"})
