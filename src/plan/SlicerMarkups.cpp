@@ -199,7 +199,8 @@ namespace needleplan
             f.fail("must be \"RAS\" or \"LPS\", not " + quotedText(name));
         }
 
-        /** Units as a string ("mm") or as a coded entry (["mm", "UCUM", "millimeter"]). */
+        /** Units as a string ("mm") or as a coded entry of three strings, as the schema has it
+            (["mm", "UCUM", "millimeter"]: code, coding scheme, meaning). */
         void checkUnits(const Field &markup)
         {
             if (!markup.has("coordinateUnits"))
@@ -208,8 +209,10 @@ namespace needleplan
             std::string unit;
             if (f.isArray())
             {
-                if (f.arraySize() < 1)
-                    f.fail("must be \"mm\" or a coded entry [\"mm\", \"UCUM\", \"millimeter\"]");
+                if (f.arraySize() != 3)
+                    f.fail("must be \"mm\" or a coded entry of 3 strings [\"mm\", \"UCUM\", \"millimeter\"]");
+                for (std::size_t k = 1; k < 3; ++k)
+                    f.at(k).string();  // a string, as the schema says
                 unit = f.at(std::size_t(0)).string();
             }
             else

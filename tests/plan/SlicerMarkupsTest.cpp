@@ -186,6 +186,16 @@ TEST(SlicerMarkups, ErrorsNameTheFieldAndTheFile)
     EXPECT_EQ(readError([](json &d) { d["markups"][0]["coordinateUnits"] = "um"; }),
               "markups file 't.mrk.json': field 'markups[0].coordinateUnits': must be \"mm\" (needleplan's unit), "
               "not \"um\"");
+    // A coded entry is three strings, as the schema has it.
+    EXPECT_EQ(readError([](json &d) {
+                  d["markups"][0]["coordinateUnits"] = json::array({"mm", 5});
+              }),
+              "markups file 't.mrk.json': field 'markups[0].coordinateUnits': must be \"mm\" or a coded entry of 3 "
+              "strings [\"mm\", \"UCUM\", \"millimeter\"]");
+    EXPECT_EQ(readError([](json &d) {
+                  d["markups"][0]["coordinateUnits"] = json::array({"mm", "UCUM", 5});
+              }),
+              "markups file 't.mrk.json': field 'markups[0].coordinateUnits[2]': must be a string");
     EXPECT_EQ(readError([](json &d) { d["markups"][0]["controlPoints"] = json::array(); }),
               "markups file 't.mrk.json': field 'markups[0].controlPoints': a markups file with no points");
     EXPECT_EQ(readError([](json &d) { d["markups"][0].erase("controlPoints"); }),
