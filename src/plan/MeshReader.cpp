@@ -311,6 +311,8 @@ namespace needleplan
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec))
             throw MeshError("mesh file '" + path + "': does not exist or is not a file");
+        if (std::filesystem::file_size(path, ec) == 0 && !ec)  // assimp would say it finds no reader
+            throw MeshError("mesh file '" + path + "': is empty");
         requireCompletePlyHeader(path);
         Assimp::Importer importer;
         const aiScene *scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
