@@ -464,6 +464,32 @@ TEST(CsPath, TargetAtTheTip)
     }
 }
 
+TEST(CsPath, APointWithinRoundOffBehindTheTipIsAtTheTipNotAFullLoopAway)
+{
+    // A point computed at the tip carries round-off in any direction, also a hair behind it
+    // along the heading (here up to 1e-13 R). It is the tip itself: no arc, no loop. Read
+    // literally, the closed form's sweep for it is -0 plus round-off, which wraps to just below
+    // 2 pi: a needle would be told to turn a whole circle (2 pi R of tissue) to reach its own tip.
+    std::mt19937 rng(9u);
+    std::uniform_real_distribution<double> behind(1e-16, 1e-13);
+    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+    for (int i = 0; i < 300; ++i)
+    {
+        const double radius = 0.5 + i * 0.01;
+        // Axis-aligned frames keep the point exactly on the heading line, random ones put
+        // round-off across it too.
+        const TipFrame from =
+            i % 2 ? TipFrame(Eigen::Vector3d(1.0, -2.0, 0.5), axes[i % 3], axes[(i + 1) % 3]) : randomPose(rng, radius);
+        const Eigen::Vector3d q = from.position() - behind(rng) * radius * from.heading();
+        const CsPath path = shortestCsPath(from, q, radius);
+        ASSERT_TRUE(path.reachable) << i;
+        EXPECT_LE(path.arc.angle, 1e-12) << i;
+        EXPECT_LE(path.length(), 1e-12 * radius) << i;
+        EXPECT_LE(shortestCsLength(from, q, radius), 1e-12 * radius) << i;
+        EXPECT_LE((path.end() - q).norm(), 1e-12 * radius) << i;
+    }
+}
+
 TEST(CsPath, ExactlyStraightAheadIsStraight)
 {
     std::mt19937 rng(8u);

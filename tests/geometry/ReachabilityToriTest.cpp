@@ -43,3 +43,27 @@ TEST(ReachabilityTori, NeverRejectsATargetThatHasATurningPoint)
     EXPECT_GT(reachable, 1000);
     EXPECT_GT(rejected, 1000);  // the filter does reject something
 }
+
+TEST(ReachabilityTori, AdmitsTargetsOnTheArcsOwnCircle)
+{
+    // A target on the arc's own circle, ahead of the arc, is reached by continuing along the
+    // circle (spin 0): the degenerate case where the spindle test is an equality, |T - C|^2 - 3R^2
+    // = -2R^2 = -2 R rho, decided within round-off. It must be admitted, and so must the points
+    // within round-off of the circle.
+    RandomGeometry random(34);
+    int reachable = 0;
+    for (int i = 0; i < 2000; ++i)
+    {
+        const Arc arc = random.arc(kPi);
+        const double r = arc.radius;
+        const double at = arc.angle + random.uniform(0.01, kPi - arc.angle);
+        const double scale = 1.0 + random.uniform(-1e-14, 1e-14);
+        const Eigen::Vector3d target = arc.center + scale * r * (std::cos(at) * arc.e1 + std::sin(at) * arc.e2);
+        bool hasTurningPoint = false;
+        for (const TurningPoint &tp : findTurningPoints(arc, target))
+            hasTurningPoint = hasTurningPoint || (tp.next.angle > 0.0 && tp.next.angle < kPi);
+        reachable += hasTurningPoint ? 1 : 0;
+        EXPECT_TRUE(mayReach(arc, target)) << "case " << i << ", " << (hasTurningPoint ? "" : "no ") << "turning point";
+    }
+    EXPECT_GT(reachable, 1000) << reachable;
+}

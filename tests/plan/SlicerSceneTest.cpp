@@ -228,3 +228,80 @@ TEST(SlicerScene, AnObstaclesFileNameStaysShortAndSafeWhateverItsName)
     EXPECT_EQ(file, "obstacle_3_" + std::string(64, 'n') + ".ply");
     EXPECT_LE(file.size(), 255u);
 }
+
+TEST(SlicerScene, TargetsWithoutLabelsAreNamedByTheirNumberFromOne)
+{
+    // docs/format.md ("3D Slicer files"): the point list holds the port, then every target in
+    // the problem's numbering, named as the plan names it; targets typed in the problem have no
+    // labels, so they are "target 1", "target 2", ... as the plan's order counts them.
+    const std::filesystem::path dir = freshDirectory("unlabelled");
+    const std::string problemFile = (dir / "problem.json").string();
+    std::ofstream(problemFile) << problemText(
+        "[[12.345678901234567, -34.5, -56.25], [-8.125, -40.03125, -61.7], [0.0, -29.875, -58.125]]");
+    const Problem problem = readProblemFile(problemFile);
+    ASSERT_TRUE(problem.targetLabels.empty());
+    const Plan plan = solveProblem(problem).plan;
+    ASSERT_TRUE(plan.feasible) << plan.reason;
+    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
+    ASSERT_TRUE(report.ok) << report.summary();
+
+    writeSlicerScene(problem, plan, dir.string());
+    const json list = readJsonFile(dir / slicer_files::kPoints).at("markups").at(0);
+    const json &controls = list.at("controlPoints");
+    ASSERT_EQ(controls.size(), 1 + problem.targets.size());
+    EXPECT_EQ(controls.at(0).at("label"), "port");
+    for (std::size_t i = 0; i < problem.targets.size(); ++i)
+    {
+        EXPECT_EQ(controls.at(i + 1).at("label"), "target " + std::to_string(i + 1));
+        const json &p = controls.at(i + 1).at("position");
+        EXPECT_EQ(Eigen::Vector3d(p.at(0), p.at(1), p.at(2)), problem.targets[i]) << i;
+    }
+}
+
+TEST(SlicerScene, EachChannelRunsTheWholeInsertionFromWhereItStarts)
+{
+    // The channel is the tissue the needle cuts: each of its centre lines starts where its
+    // insertion starts (the first at the port) and is as long as that insertion, to the chords'
+    // shortfall (1 mm chords on R = 60 mm arcs lose about 1e-5 of the length).
+    const std::filesystem::path dir = freshDirectory("channel");
+    const std::string problemFile = (dir / "problem.json").string();
+    std::ofstream(problemFile) << problemText(markups("targets_lps.mrk.json"));
+    const Problem problem = readProblemFile(problemFile);
+    const Plan plan = solveProblem(problem).plan;
+    ASSERT_TRUE(plan.feasible) << plan.reason;
+    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
+    ASSERT_TRUE(report.ok) << report.summary();
+
+    // The length of each insertion: each run of insert steps.
+    std::vector<double> insertions;
+    bool inserting = false;
+    for (const PlanStep &s : plan.steps)
+    {
+        const bool insert = s.action == PlanStep::Action::Insert;
+        if (insert && !inserting)
+            insertions.push_back(0.0);
+        if (insert)
+            insertions.back() += s.value;
+        inserting = insert;
+    }
+    const std::vector<std::vector<Eigen::Vector3d>> lines = channelCentreLines(plan);
+    ASSERT_EQ(lines.size(), insertions.size());
+    ASSERT_FALSE(lines.empty());
+    EXPECT_LT((lines.front().front() - plan.port).norm(), 1e-12);
+    for (std::size_t k = 0; k < lines.size(); ++k)
+    {
+        double length = 0.0;
+        for (std::size_t i = 1; i < lines[k].size(); ++i)
+            length += (lines[k][i] - lines[k][i - 1]).norm();
+        EXPECT_LE(length, insertions[k] * (1.0 + 1e-12)) << k;
+        EXPECT_GE(length, insertions[k] * (1.0 - 1e-4)) << k;
+    }
+
+    // The written tube reaches back to the port: its first end cap is centred on it.
+    writeSlicerScene(problem, plan, dir.string());
+    const TriangleMesh channel = readMeshFile((dir / slicer_files::kChannel).string());
+    double nearest = INFINITY;
+    for (const Eigen::Vector3d &v : channel.vertices)
+        nearest = std::min(nearest, (v - plan.port).norm());
+    EXPECT_LT(nearest, 1e-4);  // the file's vertices are single precision
+}

@@ -1,6 +1,7 @@
 // Bad input through the library API (not the problem file): each call either throws a clear
 // exception naming what is wrong, or returns a clean "no" (an infeasible plan, a refused
 // motion, an OMPL error status); none crashes, hangs or produces a NaN.
+#include "needleplan/Limits.h"
 #include "needleplan/plan/MeshReader.h"
 #include "needleplan/plan/PlanWriter.h"
 #include "needleplan/plan/ProblemReader.h"
@@ -683,4 +684,57 @@ TEST(LibraryApi, ThePlannerRefusesWhatItCannotUseWithAnOmplStatus)
         std::make_shared<MultiTargetGoal>(si, std::vector<Eigen::Vector3d>(8, Eigen::Vector3d(0.5, 0.5, 1)), 0.0));
     planner.clear();
     EXPECT_EQ(planner.solve(1.0), ob::PlannerStatus::INVALID_GOAL);  // eight targets
+}
+
+namespace
+{
+    /** validateProblem()'s message for \e p, or "no error". */
+    std::string validationErrorOf(const Problem &p)
+    {
+        try
+        {
+            validateProblem(p);
+        }
+        catch (const ProblemError &e)
+        {
+            return e.what();
+        }
+        return "no error";
+    }
+}  // namespace
+
+TEST(LibraryApi, EachRangeOfTheValidationEndsWhereTheFormatSaysItDoes)
+{
+    // docs/format.md: needle.diameter is "below the radius" (the needle must still bend round
+    // its own centre), so exactly the radius is refused and the double below it is not.
+    EXPECT_NE(validationErrorOf(with([](Problem &p) { p.needleDiameter = p.radius; })).find("needle.diameter"),
+              std::string::npos);
+    EXPECT_EQ(validationErrorOf(with([](Problem &p) { p.needleDiameter = std::nextafter(p.radius, 0.0); })),
+              "no error");
+    // search.collision_tolerance is "a number from 1e-6 R to R/10": both ends are in the range.
+    for (double times : {limit::kMinCollisionTolerance, limit::kMaxCollisionTolerance})
+    {
+        EXPECT_EQ(validationErrorOf(with([&](Problem &p) { p.collisionTolerance = times * p.radius; })), "no error")
+            << times;
+    }
+    EXPECT_NE(validationErrorOf(with([](Problem &p) {
+                  p.collisionTolerance = std::nextafter(limit::kMaxCollisionTolerance * p.radius, kInf);
+              })).find("search.collision_tolerance"),
+              std::string::npos);
+    EXPECT_NE(validationErrorOf(with([](Problem &p) {
+                  p.collisionTolerance = std::nextafter(limit::kMinCollisionTolerance * p.radius, 0.0);
+              })).find("search.collision_tolerance"),
+              std::string::npos);
+    // A target whose distance from a sphere is exactly the sphere's clearance "lies within" it
+    // (format.md, obstacles' clearance): the needle cannot keep that margin and reach it. Every
+    // number here is exact: the target is 0.5 from the centre, 0.25 from the surface.
+    auto clearedBy = [](double clearance) {
+        return with([&](Problem &p) {
+            p.spheres.push_back({p.targets[0] + Eigen::Vector3d(0.0, 0.0, 0.5), 0.25});
+            p.sphereTraits.push_back({"", clearance});
+        });
+    };
+    EXPECT_EQ(validationErrorOf(clearedBy(0.25)),
+              "field 'targets[0] (0.3, 0.65, 1.5)': lies within 0.25 of spheres[0] (its clearance)");
+    EXPECT_EQ(validationErrorOf(clearedBy(std::nextafter(0.25, 0.0))), "no error");
 }

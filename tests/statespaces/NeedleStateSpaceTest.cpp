@@ -1,5 +1,6 @@
 // NeedleStateSpace: OMPL's sanity checks, the frame convention, and interpolation along the
 // real arc, checked against the geometry core's exact motions.
+#include "needleplan/Limits.h"
 #include "needleplan/geometry/Angles.h"
 #include "needleplan/statespaces/NeedleStateSpace.h"
 #include "support/LeakCheckPause.h"
@@ -147,6 +148,87 @@ TEST_P(NeedleSpaceTest, DistanceIsAsymmetricAndChargesTheMiss)
     EXPECT_FALSE(space_->reaches(b.get(), a.get()));
     EXPECT_EQ(space_->motion(b.get(), a.get()).kind, GetParam() ? TipMotion::Kind::Retract : TipMotion::Kind::None);
     EXPECT_NE(space_->distance(a.get(), b.get()), space_->distance(b.get(), a.get()));
+}
+
+TEST_P(NeedleSpaceTest, AConnectionsHeadingErrorIsChargedAsALengthThatScalesWithTheRadius)
+{
+    // docs/ompl.md: for states no primitive joins, distance() is the connection's arc length
+    // plus the miss plus R times the angle between the arrival heading and b's heading. Straight
+    // ahead, duty-cycled, the connection is the straight piece of length 1 arriving along +z; b
+    // heads along +x: a right angle, R pi / 2.
+    ob::ScopedState<> a(space_), b(space_);
+    NeedleStateSpace::setTipFrame(a.get(), TipFrame({0, 0, 0}, {0, 0, 1}, {1, 0, 0}));
+    NeedleStateSpace::setTipFrame(b.get(), TipFrame({0, 0, 1}, {1, 0, 0}, {0, 1, 0}));
+    ASSERT_EQ(space_->motion(a.get(), b.get()).kind, TipMotion::Kind::None);
+    if (GetParam())
+        EXPECT_NEAR(space_->distance(a.get(), b.get()), 1.0 + 1.5 * 0.5 * kPi, 1e-12);
+    // The same poses in a space of twice the radius and twice the size: every term is a length,
+    // so the distance doubles, whether or not the needle reaches b's position.
+    const auto doubled =
+        testing_support::needleSpace(3.0, GetParam(), Eigen::Vector3d::Constant(-4), Eigen::Vector3d::Constant(4));
+    ob::ScopedState<> a2(doubled), b2(doubled);
+    RandomGeometry random(33);
+    for (int i = 0; i < 100; ++i)
+    {
+        const TipFrame from = randomFrame(random), to = randomFrame(random);
+        NeedleStateSpace::setTipFrame(a.get(), from);
+        NeedleStateSpace::setTipFrame(b.get(), to);
+        NeedleStateSpace::setTipFrame(a2.get(), TipFrame(2.0 * from.position(), from.heading(), from.bevel()));
+        NeedleStateSpace::setTipFrame(b2.get(), TipFrame(2.0 * to.position(), to.heading(), to.bevel()));
+        const double d = space_->distance(a.get(), b.get());
+        EXPECT_NEAR(doubled->distance(a2.get(), b2.get()), 2.0 * d, 1e-9 * (1.0 + d)) << i;
+    }
+}
+
+TEST_P(NeedleSpaceTest, StatesAtTheSamePoseWithDifferentTargetsReachedAreDifferentStates)
+{
+    // The reached mask is part of the state (docs/ompl.md, "Targets reached"): a planner that
+    // took the pose with no target reached for the pose with every target reached would accept
+    // a path that skips them.
+    ob::ScopedState<> a(space_), b(space_);
+    NeedleStateSpace::setTipFrame(a.get(), TipFrame({0.1, 0.2, 0.3}, {0, 0, 1}, {1, 0, 0}));
+    space_->copyState(b.get(), a.get());
+    EXPECT_TRUE(space_->equalStates(a.get(), b.get()));
+    NeedleStateSpace::setReached(b.get(), 1);
+    EXPECT_FALSE(space_->equalStates(a.get(), b.get()));
+    EXPECT_FALSE(space_->equalStates(b.get(), a.get()));
+    // Serialised and read back, the mask survives.
+    std::vector<unsigned char> bytes(space_->getSerializationLength());
+    space_->serialize(bytes.data(), b.get());
+    space_->deserialize(a.get(), bytes.data());
+    EXPECT_EQ(NeedleStateSpace::getReached(a.get()), 1u);
+    EXPECT_TRUE(space_->equalStates(a.get(), b.get()));
+}
+
+TEST_P(NeedleSpaceTest, ATargetIsReachedWithinTheReachToleranceWhateverToleranceWasAsked)
+{
+    // setTargets(): each target is reached within the tolerance asked, but at least
+    // getReachTolerance() (1e-9 R): a goal asked with tolerance 0 (MultiTargetGoal's usual) still
+    // records a target at a state computed on it to round-off.
+    const Eigen::Vector3d target(0.2, -0.1, 0.7);
+    const double reach = space_->getReachTolerance();
+    ASSERT_EQ(reach, limit::kReachTolerance * 1.5);
+    space_->setTargets({target}, 0.0);
+    EXPECT_EQ(space_->getTargetTolerance(), reach);
+    EXPECT_EQ(space_->targetsAt(target + 0.5 * reach * Eigen::Vector3d::UnitX()), 1u);
+    EXPECT_EQ(space_->targetsAt(target + 2.0 * reach * Eigen::Vector3d::UnitX()), 0u);
+    space_->setTargets({target}, 1e-3);
+    EXPECT_EQ(space_->getTargetTolerance(), 1e-3);
+    EXPECT_EQ(space_->targetsAt(target + 5e-4 * Eigen::Vector3d::UnitY()), 1u);
+
+    // Along a real arc: the state interpolation ends at, 1e-12 off the arc's computed end, has
+    // the target reached.
+    TipFrame moved({0, 0, 0}, {0, 0, 1}, {1, 0, 0});
+    moved.spin(0.3);
+    moved.insert(1.2, 1.5);
+    space_->setTargets({moved.position() + Eigen::Vector3d::Constant(1e-12)}, 0.0);
+    ob::ScopedState<> a(space_), b(space_), end(space_);
+    NeedleStateSpace::setTipFrame(a.get(), TipFrame({0, 0, 0}, {0, 0, 1}, {1, 0, 0}));
+    NeedleStateSpace::setReached(a.get(), 0);
+    NeedleStateSpace::setTipFrame(b.get(), moved);
+    ASSERT_TRUE(space_->reaches(a.get(), b.get()));
+    space_->interpolate(a.get(), b.get(), 1.0, end.get());
+    EXPECT_EQ(NeedleStateSpace::getReached(end.get()), 1u);
 }
 
 TEST_P(NeedleSpaceTest, DegenerateHeadingsGiveFiniteConnections)
