@@ -16,22 +16,23 @@ namespace needleplan
         // ---------------------------------------------------------------- targets
 
         /** \brief Most targets of a problem (the beam search's limit). The beam's time grows
-            gently with n (about 1 s at 12 targets on a 5 x 5 grid, docs/benchmarks.md), but its
+            gently with n (about half a second at 12 targets on a 5 x 5 grid, docs/benchmarks.md), but its
             gap to the optimum grows too, and a chain's reached targets are kept as bits of an
             unsigned mask; 16 leaves both in a safe range. */
         constexpr std::size_t kMaxTargets = 16;
         /** \brief Most targets the exhaustive order search takes: it enumerates n! orders and
             keeps one damage map per order; 8! = 40320 maps, and 9! would be nine times more. */
         constexpr std::size_t kMaxExhaustiveTargets = 8;
-        /** \brief Most targets branch and bound takes: it is exact, so its time grows about
-            sevenfold per target (220 s at 10 targets on a 5 x 5 grid, docs/benchmarks.md, "The order search in n"). */
+        /** \brief Most targets branch and bound takes: it is exact, so its time grows four to
+            eight times per target (about a minute at 10 targets on a 5 x 5 grid with 2 threads,
+            docs/benchmarks.md, "The order search in n"). */
         constexpr std::size_t kMaxBranchAndBoundTargets = 10;
         /** \brief The automatic order search is exhaustive up to this many targets (without
             intermediate turns): there it is 2 to 4 times faster than branch and bound and gives
             one damage map per order; from 6 targets (720 orders) branch and bound takes over. */
         constexpr std::size_t kAutoExhaustiveTargets = 5;
         /** \brief The automatic order search is branch and bound up to this many targets, and the
-            beam search beyond: exact in about 3 s at 8 targets, 20 s at 9 (docs/benchmarks.md,
+            beam search beyond: exact in about 2 s at 8 targets, 13 s at 9 (docs/benchmarks.md,
             "The order search in n"), while the beam matched the optimum in every problem up to 7. */
         constexpr std::size_t kAutoBranchAndBoundTargets = 8;
 

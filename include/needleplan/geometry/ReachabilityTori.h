@@ -18,9 +18,10 @@ namespace needleplan
         Every such new arc stays within 2R of its turning point, which lies on the arc's circle,
         so the target must lie inside the spindle torus about that circle (major radius R, minor
         2R; the paper's f of Eq. (14) about n1). The paper's horn tori at the arc's ends would
-        cut the set further, but against the exact closed-form solver they cost more than they
-        save (see docs/benchmarks.md, "Measured speed"). The test only rejects targets that have no turning
-        point, so it never changes a search result. */
+        cut the set further; they are not used, since against the exact closed-form solver,
+        whose own screen is as cheap, even this torus gains nothing (docs/benchmarks.md,
+        "Measured speed"). The test only rejects targets that have no turning point, so it never
+        changes a search result. */
     bool mayReach(const Arc &arc, const Eigen::Vector3d &target);
 }  // namespace needleplan
 
