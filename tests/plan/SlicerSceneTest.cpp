@@ -54,6 +54,33 @@ namespace
         std::filesystem::create_directories(dir);
         return dir;
     }
+
+    /** A problem of problemText(\e targets) written as a file in \e dir, read back and solved;
+        its plan (which must exist) replayed against the file independently. */
+    struct PlannedFile
+    {
+        std::string file;
+        Problem problem;
+        Plan plan;
+        bool replayed{false};
+    };
+
+    PlannedFile plannedAndReplayed(const std::filesystem::path &dir, const std::string &targets)
+    {
+        PlannedFile planned;
+        planned.file = (dir / "problem.json").string();
+        std::ofstream(planned.file) << problemText(targets);
+        planned.problem = readProblemFile(planned.file);
+        planned.plan = solveProblem(planned.problem).plan;
+        EXPECT_TRUE(planned.plan.feasible) << planned.plan.reason;
+        if (!planned.plan.feasible)
+            return planned;
+        const replay::Report report =
+            testing_support::replayLibraryPlan(planned.plan, replay::worldFromProblemFile(planned.file));
+        EXPECT_TRUE(report.ok) << report.summary();
+        planned.replayed = report.ok;
+        return planned;
+    }
 }  // namespace
 
 TEST(SlicerTargets, ReadsPointsAndLabelsInTheProblemsFrame)
@@ -91,14 +118,11 @@ TEST(SlicerTargets, BadMarkupsNameTheField)
 TEST(SlicerScene, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
 {
     const std::filesystem::path dir = freshDirectory("scene");
-    const std::string problemFile = (dir / "problem.json").string();
-    std::ofstream(problemFile) << problemText(markups("targets_lps.mrk.json"));
-    const Problem problem = readProblemFile(problemFile);
-    const Plan plan = solveProblem(problem).plan;
-    ASSERT_TRUE(plan.feasible) << plan.reason;
+    const PlannedFile planned = plannedAndReplayed(dir, markups("targets_lps.mrk.json"));
+    ASSERT_TRUE(planned.replayed);
+    const Problem &problem = planned.problem;
+    const Plan &plan = planned.plan;
     EXPECT_EQ(plan.targetLabels, problem.targetLabels);
-    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
-    ASSERT_TRUE(report.ok) << report.summary();
 
     writeSlicerScene(problem, plan, dir.string());
     const json curve = readJsonFile(dir / slicer_files::kPath);
@@ -235,15 +259,12 @@ TEST(SlicerScene, TargetsWithoutLabelsAreNamedByTheirNumberFromOne)
     // the problem's numbering, named as the plan names it; targets typed in the problem have no
     // labels, so they are "target 1", "target 2", ... as the plan's order counts them.
     const std::filesystem::path dir = freshDirectory("unlabelled");
-    const std::string problemFile = (dir / "problem.json").string();
-    std::ofstream(problemFile) << problemText(
-        "[[12.345678901234567, -34.5, -56.25], [-8.125, -40.03125, -61.7], [0.0, -29.875, -58.125]]");
-    const Problem problem = readProblemFile(problemFile);
+    const PlannedFile planned = plannedAndReplayed(
+        dir, "[[12.345678901234567, -34.5, -56.25], [-8.125, -40.03125, -61.7], [0.0, -29.875, -58.125]]");
+    ASSERT_TRUE(planned.replayed);
+    const Problem &problem = planned.problem;
+    const Plan &plan = planned.plan;
     ASSERT_TRUE(problem.targetLabels.empty());
-    const Plan plan = solveProblem(problem).plan;
-    ASSERT_TRUE(plan.feasible) << plan.reason;
-    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
-    ASSERT_TRUE(report.ok) << report.summary();
 
     writeSlicerScene(problem, plan, dir.string());
     const json list = readJsonFile(dir / slicer_files::kPoints).at("markups").at(0);
@@ -264,13 +285,10 @@ TEST(SlicerScene, EachChannelRunsTheWholeInsertionFromWhereItStarts)
     // insertion starts (the first at the port) and is as long as that insertion, to the chords'
     // shortfall (1 mm chords on R = 60 mm arcs lose about 1e-5 of the length).
     const std::filesystem::path dir = freshDirectory("channel");
-    const std::string problemFile = (dir / "problem.json").string();
-    std::ofstream(problemFile) << problemText(markups("targets_lps.mrk.json"));
-    const Problem problem = readProblemFile(problemFile);
-    const Plan plan = solveProblem(problem).plan;
-    ASSERT_TRUE(plan.feasible) << plan.reason;
-    const replay::Report report = testing_support::replayLibraryPlan(plan, replay::worldFromProblemFile(problemFile));
-    ASSERT_TRUE(report.ok) << report.summary();
+    const PlannedFile planned = plannedAndReplayed(dir, markups("targets_lps.mrk.json"));
+    ASSERT_TRUE(planned.replayed);
+    const Problem &problem = planned.problem;
+    const Plan &plan = planned.plan;
 
     // The length of each insertion: each run of insert steps.
     std::vector<double> insertions;

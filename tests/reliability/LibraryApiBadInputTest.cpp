@@ -691,15 +691,7 @@ namespace
     /** validateProblem()'s message for \e p, or "no error". */
     std::string validationErrorOf(const Problem &p)
     {
-        try
-        {
-            validateProblem(p);
-        }
-        catch (const ProblemError &e)
-        {
-            return e.what();
-        }
-        return "no error";
+        return problemError([&p] { validateProblem(p); });
     }
 }  // namespace
 
