@@ -149,8 +149,9 @@ namespace
         add("map", po::value(&o.mapPath), "write the damage maps (CSV) here");
         add("path", po::value(&o.pathPath), kPathHelp);
         add("slicer", po::value(&o.slicerDir),
-            "write the plan for 3D Slicer into this directory (created if missing): path.mrk.json, "
-            "points.mrk.json, channel.ply");
+            "write the plan for 3D Slicer into this directory (created if missing): path.mrk.json "
+            "(path_K.mrk.json per puncture), points.mrk.json, channel.ply and obstacle_K_NAME.ply per mesh; "
+            "files of those names already there are removed first, with or without a plan");
         add("threads", po::value(&o.threads), "worker threads (default: all hardware threads)");
         add("no-prefilter", po::bool_switch(&o.noPrefilter), "switch the reachability tori pre-filter off");
         add("pareto", po::value(&o.pareto), "also print the least damage with 0 .. N intermediate turns (N <= 3)");
@@ -247,22 +248,35 @@ namespace
         }
     }
 
+    /** The files \e problem (read from \e problemFile) was read from: the Slicer files must
+        replace none of them. */
+    std::vector<std::string> inputFiles(const Problem &problem, const std::string &problemFile)
+    {
+        std::vector<std::string> files{problemFile};
+        if (!problem.targetsFile.empty())
+            files.push_back(problem.targetsFile);
+        for (const MeshObstacle &mesh : problem.meshes)
+            files.push_back(mesh.file);
+        return files;
+    }
+
     /** --slicer DIR: the plan's Slicer files, in a directory made if missing, where an earlier
         plan's are removed first; without a plan only that (a scene left beside no plan would
         show a plan that is not this problem's). */
-    void writeSlicerFiles(const Problem &problem, const Plan &plan, const std::string &directory)
+    void writeSlicerFiles(const Problem &problem, const std::string &problemFile, const Plan &plan,
+                          const std::string &directory)
     {
         std::error_code ec;
         if (!plan.feasible)
         {
             if (std::filesystem::is_directory(directory, ec))
-                clearSlicerScene(directory);
+                clearSlicerScene(directory, inputFiles(problem, problemFile));
             return;
         }
         std::filesystem::create_directories(directory, ec);
         if (ec || !std::filesystem::is_directory(directory))
             throw std::runtime_error(directory + ": cannot make the directory for the Slicer files");
-        clearSlicerScene(directory);
+        clearSlicerScene(directory, inputFiles(problem, problemFile));
         writeSlicerScene(problem, plan, directory);
     }
 
@@ -308,7 +322,7 @@ namespace
                 throw std::runtime_error(o.pathPath + ": cannot write the tip path");
         }
         if (!o.slicerDir.empty())
-            writeSlicerFiles(problem, solution.plan, o.slicerDir);
+            writeSlicerFiles(problem, o.problem, solution.plan, o.slicerDir);
         return solution.plan.feasible ? kExitPlanned : kExitNoPlan;
     }
 }  // namespace

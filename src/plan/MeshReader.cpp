@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -234,49 +235,64 @@ namespace needleplan
             return start;
         }
 
-        /** The lines \e text begins with that begin with \e prefix (after blanks; blank lines
-            between them skipped), joined. */
-        std::string leadingLines(const std::string &text, const std::string &prefix)
+        /** The comment lines an OBJ file begins with, as VTK's reader (3D Slicer's) keeps them:
+            an unbroken run of lines starting with '#' from the first line. */
+        std::string leadingComments(const std::string &text)
         {
             std::istringstream lines(text);
             std::string line, kept;
-            while (std::getline(lines, line))
-            {
-                const std::size_t start = line.find_first_not_of(" \t\r");
-                if (start == std::string::npos)
-                    continue;
-                if (line.compare(start, prefix.size(), prefix) != 0)
-                    break;
+            while (std::getline(lines, line) && !line.empty() && line[0] == '#')
                 kept += line + '\n';
-            }
             return kept;
+        }
+
+        /** The first of a PLY header's comments that declares a coordinate system (3D Slicer
+            takes that one), or none. */
+        std::string firstTaggedComment(const std::string &header)
+        {
+            std::istringstream lines(header.substr(0, header.find("end_header")));
+            std::string line;
+            while (std::getline(lines, line))
+                if (line.rfind("comment", 0) == 0 && declaredCoordinateSystem(line))
+                    return line;
+            return {};
+        }
+
+        /** An STL file's header as VTK's reader (3D Slicer's) gives it: a binary file's 80 bytes
+            up to the first NUL, an ASCII file's whole first line. A file is binary when its size
+            is 84 bytes plus 50 per triangle its header counts, as assimp decides. */
+        std::string stlHeader(const std::string &path, std::size_t textBytes)
+        {
+            constexpr std::size_t kHeaderBytes = 80, kTriangleBytes = 50;
+            const std::string start = fileStart(path, textBytes);
+            std::error_code ec;
+            const std::uintmax_t size = std::filesystem::file_size(path, ec);
+            if (!ec && start.size() >= kHeaderBytes + 4)
+            {
+                std::uint32_t triangles = 0;
+                for (int k = 3; k >= 0; --k)  // little-endian
+                    triangles = triangles << 8 | std::uint32_t((unsigned char)start[kHeaderBytes + std::size_t(k)]);
+                if (size == kHeaderBytes + 4 + kTriangleBytes * std::uintmax_t(triangles))
+                {
+                    const std::string header = start.substr(0, kHeaderBytes);
+                    return header.substr(0, header.find('\0'));
+                }
+            }
+            return start.substr(0, start.find('\n'));
         }
 
         /** The part of a model file where 3D Slicer writes and reads its SPACE tag. */
         std::string coordinateSystemHeader(const std::string &path)
         {
             const std::string ext = lowerCase(std::filesystem::path(path).extension().string());
-            // The 80-byte header of a binary STL, or an ASCII STL's "solid" line.
-            constexpr std::size_t kStlHeaderBytes = 80;
-            if (ext == ".stl")
-            {
-                const std::string start = fileStart(path, kStlHeaderBytes);
-                return start.substr(0, start.find('\n'));
-            }
             // A header is text lines; a megabyte holds any real one.
             constexpr std::size_t kTextHeaderBytes = std::size_t(1) << 20;
+            if (ext == ".stl")
+                return stlHeader(path, kTextHeaderBytes);
             if (ext == ".ply")
-            {
-                const std::string header = fileStart(path, kTextHeaderBytes);
-                std::istringstream lines(header.substr(0, header.find("end_header")));
-                std::string line, comments;
-                while (std::getline(lines, line))
-                    if (line.rfind("comment", 0) == 0)
-                        comments += line + '\n';
-                return comments;
-            }
+                return firstTaggedComment(fileStart(path, kTextHeaderBytes));
             if (ext == ".obj")
-                return leadingLines(fileStart(path, kTextHeaderBytes), "#");
+                return leadingComments(fileStart(path, kTextHeaderBytes));
             return {};
         }
 

@@ -100,7 +100,8 @@ namespace needleplan
 
         /** \e bytes of a binary PLY or STL file with \e space's tag where 3D Slicer reads it:
             a comment line after the PLY header's format line, or the STL's 80-byte header. */
-        std::string withCoordinateSystem(std::string bytes, const std::string &format, CoordinateSystem space)
+        std::string withCoordinateSystem(std::string bytes, const std::string &format, CoordinateSystem space,
+                                         const std::string &path)
         {
             const std::string tag = coordinateSystemTag(space);
             if (format == "plyb")
@@ -108,7 +109,7 @@ namespace needleplan
                 const std::size_t formatLine = bytes.find("\nformat ");
                 const std::size_t lineEnd = bytes.find('\n', formatLine + 1);
                 if (formatLine == std::string::npos || lineEnd == std::string::npos)
-                    throw MeshError("mesh file: assimp wrote a PLY header without a format line");
+                    throw MeshError("mesh file '" + path + "': assimp wrote a PLY header without a format line");
                 bytes.insert(lineEnd + 1, "comment " + tag + "\n");
                 return bytes;
             }
@@ -116,7 +117,7 @@ namespace needleplan
             std::string header = "needleplan output. " + tag;  // never "solid ...": that is ASCII STL
             header.resize(kStlHeaderBytes, ' ');
             if (bytes.size() < kStlHeaderBytes)
-                throw MeshError("mesh file: assimp wrote an STL file without its header");
+                throw MeshError("mesh file '" + path + "': assimp wrote an STL file without its header");
             bytes.replace(0, kStlHeaderBytes, header);
             return bytes;
         }
@@ -141,7 +142,7 @@ namespace needleplan
             throw unwritable(path, exporter.GetErrorString());
         std::string bytes(static_cast<const char *>(blob->data), blob->size);
         if (space)
-            bytes = withCoordinateSystem(std::move(bytes), format, *space);
+            bytes = withCoordinateSystem(std::move(bytes), format, *space, path);
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         if (!out || !out.write(bytes.data(), std::streamsize(bytes.size())) || !out.flush())
             throw unwritable(path, "");

@@ -245,6 +245,7 @@ namespace needleplan
                 p.targets.push_back(point.position);
                 p.targetLabels.push_back(point.label);
             }
+            p.targetsFile = path;
         }
 
         /** targets: a list of points, or a markups file. */

@@ -20,7 +20,7 @@ namespace needleplan
         {
             std::ostringstream out;
             out.precision(12);
-            out << v;
+            out << (v == 0.0 ? 0.0 : v);  // -0 (a literal such as -1e-400) is 0
             return out.str();
         }
 
@@ -203,12 +203,11 @@ namespace needleplan
                 const std::string depths = "search.intermediate_depths";
                 checkEntries(depths, p.intermediateDepths.size(), 1, limit::kMaxIntermediateDepths);
                 checkNumbers(depths, p.intermediateDepths);
-                // A template's depths are along its normal, from its plane (ports has no z there).
-                const std::string skin =
-                    isIdentityFrame(p.portFrame) ? "ports.z = " + formatNumber(p.ports.z) : "the template's plane, 0";
+                // In the solver's frame, where a template's plane is z = 0 (its form has no ports.z).
                 for (std::size_t i = 0; i < p.intermediateDepths.size(); ++i)
                     if (!(p.intermediateDepths[i] > p.ports.z))
-                        failField(indexed(depths, i), "must lie below the skin (z > " + skin + ")");
+                        failField(indexed(depths, i),
+                                  "must lie below the skin plane (z > " + formatNumber(p.ports.z) + ")");
             }
             checkInteger("search.beam_width", (unsigned long long)p.beamWidth, 1, limit::kMaxBeamWidth);
             checkInteger("search.max_punctures", (unsigned long long)p.maxPunctures, 1, limit::kMaxPunctures);

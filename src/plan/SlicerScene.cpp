@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -75,22 +76,57 @@ namespace needleplan
             return points;
         }
 
-        /** True if \e name is one writeSlicerScene() may write: path.mrk.json, path_<k>.mrk.json,
-            points.mrk.json, channel.ply or obstacle_<k>[_<name>].ply. */
-        bool isSceneFile(const std::string &name)
+        /** The most characters of an obstacle's name in its file's name. */
+        constexpr std::size_t kMostNameCharacters = 64;
+
+        bool isFileSafe(char c)
         {
-            const auto numberedBetween = [&name](const std::string &prefix, const std::string &suffix) {
-                if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
-                    name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
-                    return false;
-                const std::string middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-                const std::size_t digits = middle.find_first_not_of("0123456789");
-                return digits != 0 && (digits == std::string::npos || middle[digits] == '_');
-            };
-            return name == slicer_files::kPath || name == slicer_files::kPoints || name == slicer_files::kChannel ||
-                   numberedBetween("path_", ".mrk.json") || numberedBetween("obstacle_", ".ply");
+            return std::isalnum((unsigned char)c) || c == '-';
+        }
+
+        /** \e text without \e prefix and \e suffix, if it has both (and something between). */
+        std::optional<std::string> between(const std::string &text, const std::string &prefix,
+                                           const std::string &suffix)
+        {
+            if (text.size() <= prefix.size() + suffix.size() || text.rfind(prefix, 0) != 0 ||
+                text.compare(text.size() - suffix.size(), suffix.size(), suffix) != 0)
+                return std::nullopt;
+            return text.substr(prefix.size(), text.size() - prefix.size() - suffix.size());
+        }
+
+        /** The length of the number from 1, without leading zeros, that \e text begins with (0 if none). */
+        std::size_t indexLength(const std::string &text)
+        {
+            if (text.empty() || text[0] < '1' || text[0] > '9')
+                return 0;
+            const std::size_t end = text.find_first_not_of("0123456789");
+            return end == std::string::npos ? text.size() : end;
+        }
+
+        bool sameFile(const std::filesystem::path &a, const std::string &b)
+        {
+            std::error_code ec;
+            return std::filesystem::equivalent(a, b, ec) && !ec;
         }
     }  // namespace
+
+    bool slicer_files::isSceneFile(const std::string &name)
+    {
+        if (name == kPath || name == kPoints || name == kChannel)
+            return true;
+        if (const auto k = between(name, "path_", ".mrk.json"))
+            return indexLength(*k) == k->size();
+        const auto obstacle = between(name, "obstacle_", ".ply");
+        if (!obstacle)
+            return false;
+        const std::size_t index = indexLength(*obstacle);
+        if (index == 0 || index == obstacle->size())
+            return index != 0;
+        // obstacle_<k>_<name>: the name as obstacleFile() makes it, 1 to 64 file-safe characters.
+        const std::string safe = obstacle->substr(index + 1);
+        return (*obstacle)[index] == '_' && !safe.empty() && safe.size() <= kMostNameCharacters &&
+               std::all_of(safe.begin(), safe.end(), [](char c) { return isFileSafe(c) || c == '_'; });
+    }
 
     std::string slicer_files::pathFile(std::size_t k, std::size_t punctures)
     {
@@ -101,10 +137,9 @@ namespace needleplan
     {
         // The name's first characters only: a file name has at most 255 bytes, and the index
         // already tells the obstacles apart.
-        constexpr std::size_t kMostNameCharacters = 64;
         std::string safe;
         for (const char c : name.substr(0, kMostNameCharacters))
-            safe += std::isalnum((unsigned char)c) || c == '-' ? c : '_';
+            safe += isFileSafe(c) ? c : '_';
         return "obstacle_" + std::to_string(k) + (safe.empty() ? "" : "_" + safe) + ".ply";
     }
 
@@ -138,18 +173,29 @@ namespace needleplan
         return std::max(0.5 * problem.needleDiameter, 0.25);
     }
 
-    void clearSlicerScene(const std::string &directory)
+    void clearSlicerScene(const std::string &directory, const std::vector<std::string> &inputs)
     {
-        std::error_code ec;
+        // A directory that cannot be listed holds nothing this could find to remove.
+        std::error_code listing;
         std::vector<std::filesystem::path> stale;
-        for (const auto &entry : std::filesystem::directory_iterator(directory, ec))
-            if (entry.is_regular_file(ec) && isSceneFile(entry.path().filename().string()))
+        for (const auto &entry : std::filesystem::directory_iterator(directory, listing))
+        {
+            std::error_code ec;
+            if (entry.is_regular_file(ec) && slicer_files::isSceneFile(entry.path().filename().string()))
                 stale.push_back(entry.path());
-        if (ec)
-            throw std::runtime_error(directory + ": cannot list the directory of the Slicer files");
+        }
+        // Before anything is removed: a scene written here would replace the problem's own file.
         for (const std::filesystem::path &file : stale)
+            for (const std::string &input : inputs)
+                if (sameFile(file, input))
+                    throw std::runtime_error(file.string() + ": is the problem's own file, which the Slicer files "
+                                                             "would replace; write them into another directory");
+        for (const std::filesystem::path &file : stale)
+        {
+            std::error_code ec;
             if (!std::filesystem::remove(file, ec) || ec)
                 throw std::runtime_error(file.string() + ": cannot remove the Slicer file of an earlier plan");
+        }
     }
 
     void writeSlicerScene(const Problem &problem, const Plan &plan, const std::string &directory)

@@ -1318,6 +1318,21 @@ namespace
         for (const char *file : {"path.mrk.json", "path_2.mrk.json", "points.mrk.json", "channel.ply"})
             EXPECT_FALSE(fs::exists(dir / file)) << file;
         EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+        // A problem whose own mesh has a Slicer file's name in DIR: nothing is removed or written.
+        const fs::path own = freshPath("own");
+        fs::create_directories(own);
+        fs::copy_file(fs::path(NEEDLEPLAN_SOURCE_DIR) / "tests" / "data" / "unit_cube.ply", own / "obstacle_1.ply");
+        std::string text = readFile(problem).value();
+        text.insert(text.find("\"obstacles\": [") + 14, R"({"type": "mesh", "file": "obstacle_1.ply", "scale": 0.1,
+            "transform": [[1, 0, 0, 30], [0, 1, 0, 30], [0, 0, 1, 0], [0, 0, 0, 1]]}, )");
+        std::ofstream(own / "p.json") << text;
+        const CliRun clash = runCli({"plan", (own / "p.json").string(), "--quiet", "--slicer", own.string()});
+        EXPECT_EQ(clash.exitCode, 1) << describe(clash);
+        EXPECT_NE(clash.err.find("obstacle_1.ply: is the problem's own file, which the Slicer files would replace"),
+                  std::string::npos)
+            << clash.err;
+        EXPECT_TRUE(fs::exists(own / "obstacle_1.ply"));
+        EXPECT_FALSE(fs::exists(own / "path.mrk.json"));
         const CliRun bad = runCli({"plan", problem.string(), "--quiet", "--slicer", "/proc/no/such/dir"});
         EXPECT_EQ(bad.exitCode, 1) << describe(bad);
         EXPECT_EQ(bad.err, "needleplan: error: /proc/no/such/dir: cannot make the directory for the Slicer files\n");

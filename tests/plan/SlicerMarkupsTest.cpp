@@ -671,10 +671,25 @@ TEST(MeshFiles, AFileInAnotherCoordinateSystemIsConvertedIntoTheProblemsFirst)
         intoLps.frame.reset();
         EXPECT_EQ(readMeshFile(file, intoLps).vertices.front(), Eigen::Vector3d(102, 4, 6));
     }
-    // The tag only where Slicer writes it: a comment after an OBJ's first vertex is no header.
-    const std::string late = (dir / "late.obj").string();
-    std::ofstream(late) << "v 1 2 3\n# SPACE=LPS\nv 4 5 6\nv 7 8 10\nf 1 2 3\n";
-    EXPECT_EQ(meshFileCoordinateSystem(late), std::nullopt);
+    // The tag only where Slicer (VTK's readers) reads it.
+    const auto declared = [&dir](const std::string &name, const std::string &text) {
+        std::ofstream((dir / name).string(), std::ios::binary) << text;
+        return meshFileCoordinateSystem((dir / name).string());
+    };
+    // An OBJ's comments are the unbroken run of '#' lines it begins with.
+    EXPECT_EQ(declared("late.obj", "v 1 2 3\n# SPACE=LPS\nv 4 5 6\nv 7 8 10\nf 1 2 3\n"), std::nullopt);
+    EXPECT_EQ(declared("blank.obj", "# header\n\n# SPACE=LPS\n" + triangle), std::nullopt);
+    EXPECT_EQ(declared("crlf.obj", "# a\r\n# SPACE=LPS\r\n" + triangle), CoordinateSystem::LPS);
+    // A PLY's first comment with a tag decides.
+    EXPECT_EQ(declared("two.ply", "ply\nformat ascii 1.0\ncomment SPACE=LPS\ncomment SPACE=RAS\nend_header\n"),
+              CoordinateSystem::LPS);
+    // An ASCII STL's whole first line; a binary STL's 80-byte header up to its first NUL.
+    EXPECT_EQ(declared("long.stl", "solid " + std::string(90, 'x') + " SPACE=LPS\nendsolid\n"), CoordinateSystem::LPS);
+    std::string binary(84, '\0');  // no triangles: 84 bytes
+    binary.replace(0, 13, "abc\nSPACE=LPS");
+    EXPECT_EQ(declared("newline.stl", binary), CoordinateSystem::LPS);
+    binary.replace(0, 16, std::string("abc\0\0\0SPACE=LPS", 16));
+    EXPECT_EQ(declared("nul.stl", binary), std::nullopt);
     EXPECT_EQ(declaredCoordinateSystem("SPACE=RAS and SPACE=LPS"), CoordinateSystem::RAS);  // Slicer's precedence
     fs::remove_all(dir);
 }

@@ -228,8 +228,12 @@ TEST(SlicerScene, AnEarlierPlansFilesAreRemovedAndNoOthers)
     const std::filesystem::path dir = freshDirectory("stale");
     const std::vector<std::string> ours{"path.mrk.json", "path_1.mrk.json", "path_12.mrk.json",      "points.mrk.json",
                                         "channel.ply",   "obstacle_3.ply",  "obstacle_2_urethra.ply"};
-    const std::vector<std::string> theirs{"path_.mrk.json",      "path_x.mrk.json", "obstacle_.ply", "obstacle_x.ply",
-                                          "points.mrk.json.bak", "scene.mrml",      "channel.stl",   "path_1.json"};
+    const std::vector<std::string> theirs{"path_.mrk.json", "path_x.mrk.json", "obstacle_.ply", "obstacle_x.ply",
+                                          "points.mrk.json.bak", "scene.mrml", "channel.stl", "path_1.json",
+                                          // names obstacleFile() and pathFile() never make
+                                          "path_1_backup.mrk.json", "path_01.mrk.json", "path_0.mrk.json",
+                                          "obstacle_0.ply", "obstacle_2_urethra.orig.ply", "obstacle_3_a b.ply",
+                                          "obstacle_4_" + std::string(65, 'n') + ".ply", "obstacle_5_.ply"};
     for (const std::vector<std::string> *names : {&ours, &theirs})
         for (const std::string &name : *names)
             std::ofstream(dir / name) << "x";
@@ -240,6 +244,15 @@ TEST(SlicerScene, AnEarlierPlansFilesAreRemovedAndNoOthers)
     for (const std::string &name : theirs)
         EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
     EXPECT_TRUE(std::filesystem::is_directory(dir / "obstacle_4.ply"));
+    EXPECT_TRUE(
+        slicer_files::isSceneFile(slicer_files::obstacleFile(7, "Harnröhre (urethra) " + std::string(70, 'x'))));
+    // A problem's own file of such a name is not removed, and nothing else is either.
+    std::ofstream(dir / "obstacle_1.ply") << "the problem's mesh";
+    std::ofstream(dir / "path_2.mrk.json") << "an earlier plan's";
+    EXPECT_THROW(clearSlicerScene(dir.string(), {(dir / "p.json").string(), (dir / "obstacle_1.ply").string()}),
+                 std::runtime_error);
+    EXPECT_TRUE(std::filesystem::exists(dir / "obstacle_1.ply"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "path_2.mrk.json"));
     std::filesystem::remove_all(dir);
 }
 

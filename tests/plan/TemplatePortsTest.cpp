@@ -118,12 +118,13 @@ TEST(TemplatePorts, ReadsHolesAtOriginPlusSpacingAlongUAndV)
 
 TEST(TemplatePorts, AWaypointPlaneAboveTheTemplateNamesItsPlane)
 {
-    // A template has no ports.z: its waypoint depths are along its normal, from its plane.
+    // A template has no ports.z: its waypoint depths are along its normal, from its plane, so
+    // the error names the plane, not a member.
     EXPECT_EQ(problemErrorOf(templateText(kTemplate, R"(, "intermediate_depths": [-1])", "constant_curvature")),
-              "p.json: field 'search.intermediate_depths[0]': must lie below the skin (z > the template's plane, 0)");
+              "p.json: field 'search.intermediate_depths[0]': must lie below the skin plane (z > 0)");
     EXPECT_EQ(problemErrorOf(templateText(R"({"x": [-5, 5], "y": [-5, 5], "z": 2, "grid": [3, 3]})",
                                           R"(, "intermediate_depths": [1])", "constant_curvature")),
-              "p.json: field 'search.intermediate_depths[0]': must lie below the skin (z > ports.z = 2)");
+              "p.json: field 'search.intermediate_depths[0]': must lie below the skin plane (z > 2)");
 }
 
 TEST(TemplatePorts, BadTemplatesNameTheField)

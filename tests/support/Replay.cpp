@@ -9,6 +9,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 
@@ -251,32 +254,44 @@ namespace replay
             return triangles;
         }
 
-        /** "RAS" or "LPS" if the model file declares it as 3D Slicer does (SPACE=... in an STL's
-            first line or 80-byte header, a PLY header's comment, an OBJ's leading comments), else "". */
+        /** "RAS" or "LPS" if the model file declares it as 3D Slicer does, else "": in a binary
+            STL's 80-byte header up to its first NUL (binary: 84 bytes plus 50 per triangle) or
+            an ASCII STL's first line, the first PLY comment with a tag, an OBJ's first run of
+            '#' lines. */
         std::string declaredSpace(const std::string &path)
         {
             std::ifstream in(path, std::ios::binary);
-            std::string header;
+            const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            std::vector<std::string> candidates;  // the header texts, in the order Slicer reads them
+            std::istringstream lines(bytes);
             std::string line;
-            const bool stl = endsWith(path, ".stl") || endsWith(path, ".STL");
-            const bool ply = endsWith(path, ".ply") || endsWith(path, ".PLY");
-            const bool obj = endsWith(path, ".obj") || endsWith(path, ".OBJ");
-            if (stl)
+            if (endsWith(path, ".stl") || endsWith(path, ".STL"))
             {
-                header.resize(80);
-                in.read(&header[0], 80);
-                header = header.substr(0, header.find('\n'));
+                std::uint32_t count = 0;
+                if (bytes.size() >= 84)
+                    std::memcpy(&count, bytes.data() + 80, 4);  // little-endian, as this machine
+                const bool binary = bytes.size() >= 84 && bytes.size() == 84 + 50 * std::size_t(count);
+                candidates.push_back(
+                    binary ? std::string(bytes.c_str(), std::min<std::size_t>(80, std::strlen(bytes.c_str())))
+                           : bytes.substr(0, bytes.find('\n')));
             }
-            while ((ply || obj) && std::getline(in, line) && line.rfind("end_header", 0) != 0)
+            else if (endsWith(path, ".ply") || endsWith(path, ".PLY"))
+                while (std::getline(lines, line) && line.rfind("end_header", 0) != 0)
+                {
+                    if (line.rfind("comment", 0) == 0)
+                        candidates.push_back(line);
+                }
+            else if (endsWith(path, ".obj") || endsWith(path, ".OBJ"))
             {
-                if (obj && !line.empty() && line[0] != '#')
-                    break;
-                if ((ply && line.rfind("comment", 0) == 0) || obj)
-                    header += line;
+                std::string run;
+                while (std::getline(lines, line) && !line.empty() && line[0] == '#')
+                    run += line;
+                candidates.push_back(run);
             }
-            for (const char *space : {"RAS", "LPS"})
-                if (header.find(std::string("SPACE=") + space) != std::string::npos)
-                    return space;
+            for (const std::string &text : candidates)
+                for (const char *space : {"RAS", "LPS"})
+                    if (text.find(std::string("SPACE=") + space) != std::string::npos)
+                        return space;
             return "";
         }
 

@@ -58,9 +58,10 @@ namespace needleplan
     };
 
     /** \brief The coordinate system a model file declares as 3D Slicer writes and reads it:
-        "SPACE=RAS" or "SPACE=LPS" in an STL file's header (its first 80 bytes, or an ASCII
-        file's first line), in a comment of a PLY header, or in the comment lines an OBJ file
-        begins with; none for another format or without the tag. */
+        "SPACE=RAS" or "SPACE=LPS" in an STL file's header (a binary file's 80 bytes up to the
+        first NUL, an ASCII file's first line), in the first comment of a PLY header that has
+        one, or in the unbroken run of comment lines an OBJ file begins with; none for another
+        format or without the tag. */
     std::optional<CoordinateSystem> meshFileCoordinateSystem(const std::string &path);
 
     /** \brief Reads a triangle mesh (STL, OBJ, PLY, glTF/GLB or any format assimp reads) with

@@ -63,6 +63,9 @@ namespace needleplan
         /** \brief The targets' labels (from a 3D Slicer markups file), one per target, or empty:
             plans and the summary then name targets by label too. */
         std::vector<std::string> targetLabels;
+        /** \brief The markups file the targets were read from (resolved against the problem
+            file's directory), or empty: the targets were given as points. */
+        std::string targetsFile;
         /** \brief The patient coordinate system of the problem's coordinates (the top-level
             "frame"): markups are converted into it, and Slicer files are written in it. */
         CoordinateSystem coordinateSystem{CoordinateSystem::RAS};

@@ -23,6 +23,9 @@ namespace needleplan
         /** \brief Mesh obstacle k (from 1) as obstacle_<k>_<name>.ply, the name's first 64
             characters made file-safe. */
         std::string obstacleFile(std::size_t k, const std::string &name);
+        /** \brief True if \e name (a file name, no directory) is one writeSlicerScene() may
+            write: kPath, kPoints, kChannel, a pathFile() of k >= 1 or an obstacleFile(). */
+        bool isSceneFile(const std::string &name);
     }  // namespace slicer_files
 
     /** \brief The tip's whole path through \e plan (one puncture) (the port, every insertion and retraction),
@@ -52,12 +55,15 @@ namespace needleplan
         for an infeasible plan. */
     void writeSlicerScene(const Problem &problem, const Plan &plan, const std::string &directory);
 
-    /** \brief Removes from \e directory every file writeSlicerScene() may write (path.mrk.json,
-        path_<k>.mrk.json, points.mrk.json, channel.ply, obstacle_<k>[_<name>].ply), and no
-        other: the CLI calls it first, so that no file of an earlier plan (another puncture
-        count, another obstacle) is left beside the new plan's, or beside no plan. Throws
-        std::runtime_error naming a file that cannot be removed. */
-    void clearSlicerScene(const std::string &directory);
+    /** \brief Removes from \e directory every file writeSlicerScene() may write
+        (slicer_files::isSceneFile()), and no other: the CLI calls it first, so that no file of an
+        earlier plan (another puncture count, another obstacle) is left beside the new plan's, or
+        beside no plan. \e inputs are the problem's own files (the problem, its markups, its
+        meshes): if one of them is such a file in \e directory, it throws std::runtime_error
+        naming it before removing anything, since a scene written there would replace it. Also
+        throws std::runtime_error naming a file that cannot be removed; a directory that cannot
+        be listed is left as it is. */
+    void clearSlicerScene(const std::string &directory, const std::vector<std::string> &inputs = {});
 }  // namespace needleplan
 
 #endif
