@@ -83,6 +83,22 @@ namespace
     }
 }  // namespace
 
+/** The three targets of the LPS markups file, planned and the plan replayed, with a fresh
+    directory for the scene. */
+class SlicerSceneOfMarkupsTargets : public ::testing::Test
+{
+protected:
+    void SetUp() override
+    {
+        dir_ = freshDirectory(::testing::UnitTest::GetInstance()->current_test_info()->name());
+        planned_ = plannedAndReplayed(dir_, markups("targets_lps.mrk.json"));
+        ASSERT_TRUE(planned_.replayed);
+    }
+
+    std::filesystem::path dir_;
+    PlannedFile planned_;
+};
+
 TEST(SlicerTargets, ReadsPointsAndLabelsInTheProblemsFrame)
 {
     // The same points written in LPS and in RAS give the same RAS targets, bit for bit.
@@ -115,13 +131,11 @@ TEST(SlicerTargets, BadMarkupsNameTheField)
               std::string::npos);
 }
 
-TEST(SlicerScene, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
+TEST_F(SlicerSceneOfMarkupsTargets, WritesACurveThroughEveryTargetAPointListAndAClosedChannel)
 {
-    const std::filesystem::path dir = freshDirectory("scene");
-    const PlannedFile planned = plannedAndReplayed(dir, markups("targets_lps.mrk.json"));
-    ASSERT_TRUE(planned.replayed);
-    const Problem &problem = planned.problem;
-    const Plan &plan = planned.plan;
+    const std::filesystem::path &dir = dir_;
+    const Problem &problem = planned_.problem;
+    const Plan &plan = planned_.plan;
     EXPECT_EQ(plan.targetLabels, problem.targetLabels);
 
     writeSlicerScene(problem, plan, dir.string());
@@ -292,16 +306,13 @@ TEST(SlicerScene, TargetsWithoutLabelsAreNamedByTheirNumberFromOne)
     }
 }
 
-TEST(SlicerScene, EachChannelRunsTheWholeInsertionFromWhereItStarts)
+TEST_F(SlicerSceneOfMarkupsTargets, EachChannelRunsTheWholeInsertionFromWhereItStarts)
 {
     // The channel is the tissue the needle cuts: each of its centre lines starts where its
     // insertion starts (the first at the port) and is as long as that insertion, to the chords'
     // shortfall (1 mm chords on R = 60 mm arcs lose about 1e-5 of the length).
-    const std::filesystem::path dir = freshDirectory("channel");
-    const PlannedFile planned = plannedAndReplayed(dir, markups("targets_lps.mrk.json"));
-    ASSERT_TRUE(planned.replayed);
-    const Problem &problem = planned.problem;
-    const Plan &plan = planned.plan;
+    const Problem &problem = planned_.problem;
+    const Plan &plan = planned_.plan;
 
     // The length of each insertion: each run of insert steps.
     std::vector<double> insertions;
@@ -329,8 +340,8 @@ TEST(SlicerScene, EachChannelRunsTheWholeInsertionFromWhereItStarts)
     }
 
     // The written tube reaches back to the port: its first end cap is centred on it.
-    writeSlicerScene(problem, plan, dir.string());
-    const TriangleMesh channel = readMeshFile((dir / slicer_files::kChannel).string());
+    writeSlicerScene(problem, plan, dir_.string());
+    const TriangleMesh channel = readMeshFile((dir_ / slicer_files::kChannel).string());
     double nearest = INFINITY;
     for (const Eigen::Vector3d &v : channel.vertices)
         nearest = std::min(nearest, (v - plan.port).norm());
