@@ -41,6 +41,7 @@ add_library(needleplan_core
   search/TurnCache.cpp
   search/MultiTargetSearch.cpp
   search/OrderSearch.cpp
+  search/ChainStates.cpp
   search/PortSweep.cpp
   search/ContinuousBound.cpp
   search/Refinement.cpp

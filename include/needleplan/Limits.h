@@ -115,6 +115,11 @@ namespace needleplan
             fraction (relative): the bound is trusted only to round-off, so a branch whose best
             completion ties the incumbent in exact arithmetic is never cut by a rounding error. */
         constexpr double kBoundSlack = 1e-9;
+        /** \brief Branch and bound drops a chain for one met before in the same state only if
+            that one is cheaper by more than this times the best damage so far (relative): their
+            completions add the same arcs, and this margin, far above the round-off of adding a
+            few hundred of them, keeps every dropped completion strictly dearer, never a tie. */
+        constexpr double kStateMergeMargin = 1e-12;
         /** \brief A point within this times R of the skin plane, the tissue box or an obstacle
             counts as on it (the exact arc checks, a port on the tissue's boundary, a target on a
             shell's triangle): the round-off of a point

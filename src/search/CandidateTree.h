@@ -156,6 +156,13 @@ namespace needleplan::detail
         /** True if every arc of the chain ending at \e node is allowed by the validator; each
             arc is checked once per tree and the answer kept on its node. */
         bool isChainValid(CandidateTree &tree, int node) const;
+        /** True if every arc of the chain ending at \e node has been checked and allowed. */
+        bool isKnownValid(const CandidateTree &tree, int node) const;
+        /** True if checking a chain costs no more than closed forms (ArcValidator::isCheap()). */
+        bool checksAreCheap() const
+        {
+            return validator_ == nullptr || validator_->isCheap();
+        }
         /** The arcs a next arc of the chain ending at \e node may start on: the reachable arcs
             in a tree of arcs, the last arc alone in the paper's pattern. */
         std::vector<Arc> startArcs(const CandidateTree &tree, int node) const;

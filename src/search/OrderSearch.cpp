@@ -21,6 +21,18 @@ namespace needleplan::detail
             one 13 s with the mesh (docs/benchmarks.md). */
         constexpr std::size_t kInsertionsCheckedFirst = 2;
 
+        /** Chains are compared by state from this depth on (chains reaching four targets): two
+            chains of fewer targets share no state, as the first target fixes the root (the one
+            arc from the port) and the last the arc at the tip, and both lie on the channel. */
+        constexpr std::size_t kFirstComparedDepth = 3;
+
+        /** True if \e least is below \e cost by more than the round-off margin for a best so far
+            of \e best (never where there is none yet: the margin is relative to it). */
+        bool cheaperBeyondRoundOff(double least, double cost, double best)
+        {
+            return best < std::numeric_limits<double>::infinity() && least < cost - limit::kStateMergeMargin * best;
+        }
+
         /** The (first, second) target pairs a search starts from; second is -1 for one target. */
         std::vector<std::pair<int, int>> firstPairs(std::size_t n, const std::vector<int> *order)
         {
@@ -259,7 +271,8 @@ namespace needleplan::detail
 
     BranchAndBound::BranchAndBound(const ChainGrowth &growth, const Eigen::Vector3d &port,
                                    const std::vector<double> &rotations, const StopRequest &stop)
-      : growth_(growth), port_(port), rotations_(rotations), stop_(stop)
+      : growth_(growth), port_(port), rotations_(rotations), stop_(stop),
+        stateHashes_(growth.settings().treeOfArcs, growth.settings().limits.maxSpins.has_value())
     {
     }
 
@@ -307,7 +320,10 @@ namespace needleplan::detail
     {
         order_ = order;
         tree_ = CandidateTree();
+        stateHashes_.truncate(0);
         turns_.reset(growth_.targets().size());
+        states_.clear();
+        mergedAway_ = 0;
         expanded_ = 0;
         levels_.resize(growth_.targets().size());  // one per depth descend() reaches: never moved there
         startFromIncumbent();
@@ -348,6 +364,8 @@ namespace needleplan::detail
         // Under a node budget what is grown decides the answer: the check would change it there.
         if (depth < kInsertionsCheckedFirst && nodeBudget_ == kNoBudget && !growth_.isChainValid(tree_, node))
             return;
+        if (!admitState(node, depth))
+            return;
         // Children live above this mark and are dropped when the branch is done; the lists of
         // each depth are kept between calls, so that the search does not allocate.
         const std::size_t mark = tree_.nodes.size();
@@ -375,6 +393,36 @@ namespace needleplan::detail
         // The turns found on this branch's arcs go first: the nodes at their places change next.
         turns_.release(turnsMark);
         tree_.nodes.resize(mark);
+        stateHashes_.truncate(mark);
+    }
+
+    bool BranchAndBound::admitState(int node, std::size_t depth)
+    {
+        if (depth < kFirstComparedDepth || nodeBudget_ != kNoBudget ||
+            growth_.targets().size() < growth_.settings().mergeStatesFrom)
+            return true;
+        const ChainState state = stateHashes_.stateOf(tree_, node);
+        if (dominated(state, node))
+        {
+            ++mergedAway_;
+            return false;
+        }
+        // Only a valid chain may stand for its state: an invalid one has no valid completion.
+        // Checking each is the price, paid only where checks are closed forms.
+        const bool cheap = growth_.checksAreCheap();
+        if (cheap ? !growth_.isChainValid(tree_, node) : !growth_.isKnownValid(tree_, node))
+            return !cheap;
+        states_.record(tree_[node].cost, tree_[node].pattern);
+        return true;
+    }
+
+    bool BranchAndBound::dominated(const ChainState &state, int node)
+    {
+        const ChainStateTable::Least least = states_.find(state);
+        const double cost = tree_[node].cost;
+        if (!cheaperBeyondRoundOff(least.any, cost, best_))
+            return false;
+        return !wantsPattern() || !tree_[node].pattern || cheaperBeyondRoundOff(least.pattern, cost, bestPattern_);
     }
 
     void BranchAndBound::rankChildren(Level &level, bool complete)

@@ -4,6 +4,7 @@
 // Internal to the search: the order searches beyond the exhaustive one, at one port. Not installed.
 
 #include "CandidateTree.h"
+#include "ChainStates.h"
 #include "StopPoll.h"
 #include "TurnCache.h"
 
@@ -21,7 +22,10 @@ namespace needleplan::detail
         order and the arcs together. A branch is cut when its damage plus the bound on the damage
         still to come (remainingDamageBound) cannot beat the best chain found so far; siblings are
         tried in increasing order of that sum, so good chains come early and cut the most. Paths
-        through waypoints that provably cost more than the best so far are not built. */
+        through waypoints that provably cost more than the best so far are not built. A valid
+        chain's state (ChainState) is kept: a later chain in the same state that costs more is
+        not grown, since each of its completions costs more than the same completion of the
+        first (without a node budget, where what is grown decides the answer). */
     class BranchAndBound
     {
     public:
@@ -60,6 +64,11 @@ namespace needleplan::detail
         {
             return tiedPattern_;
         }
+        /** The chains the last solve() did not grow as a cheaper one was met in their state. */
+        std::size_t mergedAway() const
+        {
+            return mergedAway_;
+        }
         /** True if solve() searches for the best chain of the paper's pattern beside the best. */
         bool wantsPattern() const;
 
@@ -69,6 +78,13 @@ namespace needleplan::detail
         /** Records a tie if the complete chain ending at \e node is valid and as cheap as the best. */
         void noteTie(int node);
         bool blocked(int node) const;
+        /** False if the chain ending at \e node (at \e depth) need not be grown: a cheaper one
+            met in its state, or, where checks are cheap, an arc of it refused; else keeps its
+            state, where it is known to be valid. */
+        bool admitState(int node, std::size_t depth);
+        /** True if a valid chain met in \e state is cheaper than the chain ending at \e node
+            for every best it could still become (the best, and the best of the pattern). */
+        bool dominated(const ChainState &state, int node);
         /** Grows the chain ending at \e node at \e depth (a root at 0, towards \e rootSecond). */
         void descend(int node, std::size_t depth, int rootSecond = -1);
         void offerLeaf(int node);
@@ -87,6 +103,9 @@ namespace needleplan::detail
         CandidateTree tree_;
         /** The turning points found on the arcs of the branches being grown. */
         TurnCache turns_;
+        /** The states of the valid chains grown so far. */
+        ChainStateTable states_;
+        ChainStates stateHashes_;
         /** descend()'s lists at each depth, kept between calls. */
         struct Level
         {
@@ -103,6 +122,7 @@ namespace needleplan::detail
         static constexpr std::size_t kNoBudget = std::numeric_limits<std::size_t>::max();
         std::size_t nodeBudget_{kNoBudget};
         std::size_t expanded_{0};
+        std::size_t mergedAway_{0};
     };
 
     /** The beam search: all first arcs of every (first, second) target pair, then depth by

@@ -1,6 +1,7 @@
 // The search-internal BranchAndBound: each solve() is a new search (an earlier call's answer
-// must not be returned for another order), and among chains of equal damage the answer is the
-// beam's, exactly as a search started from the beam's chain gives it.
+// must not be returned for another order), among chains of equal damage the answer is the
+// beam's, exactly as a search started from the beam's chain gives it, and merging chains by
+// state changes no answer.
 #include "OrderSearch.h"
 
 #include "needleplan/geometry/Angles.h"
@@ -9,11 +10,14 @@
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/search/SearchSettingsFor.h"
 #include "support/ChainBits.h"
+#include "support/PlanChecks.h"
 #include "support/SeededProblems.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 using namespace needleplan;
 using testing_support::chainDifference;
@@ -167,4 +171,95 @@ TEST(BranchAndBound, AStoppedSearchAnswersAtLeastAsWellAsTheQuickBeam)
     }
     EXPECT_GT(ports, 0u);
     EXPECT_GT(worseBefore, 0u);  // branch and bound's own plan so far is sometimes the worse
+}
+
+namespace
+{
+    /** The analytic checks, and with \e sieve also the refusal of about one arc in four (by the
+        bits of its centre), so that many chains of a state are refused while others are not;
+        \e cheap or not, as a mesh's or an OMPL checker's is not (branch and bound then keeps
+        only the states of chains already known valid). */
+    class TestValidator : public ArcValidator
+    {
+    public:
+        TestValidator(const ArcValidator &exact, bool sieve, bool cheap) : exact_(exact), sieve_(sieve), cheap_(cheap)
+        {
+        }
+        bool isArcValid(const Arc &arc) const override
+        {
+            std::uint64_t bits = 0;
+            const double x = arc.center.x() + arc.center.y() + arc.center.z();
+            std::memcpy(&bits, &x, sizeof bits);
+            return exact_.isArcValid(arc) && (!sieve_ || (bits * 0x9e3779b97f4a7c15ULL) >> 62 != 0);
+        }
+        bool isSegmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const override
+        {
+            return exact_.isSegmentValid(a, b);
+        }
+        bool isCheap() const override
+        {
+            return cheap_;
+        }
+
+    private:
+        const ArcValidator &exact_;
+        bool sieve_, cheap_;
+    };
+}  // namespace
+
+TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
+{
+    // Merging chains by state (SearchSettings::mergeStatesFrom) must give what the search gives
+    // without it, bit for bit: the best chain and the best of the pattern, and the ties noted.
+    std::size_t merged = 0, compared = 0;
+    for (const std::uint64_t seed : {1, 2, 3})
+        for (const std::size_t n : {6, 7})
+        {
+            Problem problem = randomProblem(testing_support::seededSpec(10 * seed + n, n, 2 * seed, 2, 24));
+            problem.treeOfArcs = seed != 2;
+            if (seed == 3)
+                problem.limits.maxSpins = unsigned(n + 2);  // binds for trees that spin back
+            const AnalyticArcValidator exact(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
+            const TestValidator dear(exact, false, false), sieve(exact, true, true), dearSieve(exact, true, false);
+            for (const ArcValidator *validator :
+                 {static_cast<const ArcValidator *>(&exact), static_cast<const ArcValidator *>(&dear),
+                  static_cast<const ArcValidator *>(&sieve), static_cast<const ArcValidator *>(&dearSieve)})
+            {
+                SearchSettings settings = settingsFor(problem, 1);
+                settings.alsoPattern = true;
+                SearchSettings mergingSettings = settings;
+                settings.mergeStatesFrom = n + 1;
+                mergingSettings.mergeStatesFrom = 0;
+                const detail::ChainGrowth growth(problem.radius, problem.targets, validator, settings);
+                const detail::ChainGrowth mergingGrowth(problem.radius, problem.targets, validator, mergingSettings);
+                const std::vector<double> rotations = rotationsOf(settings.rotationSamples);
+                for (std::size_t p = 0; p < problem.ports.size(); ++p)
+                {
+                    SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(n) + " targets, port " +
+                                 std::to_string(p) + ", validator " +
+                                 std::to_string(validator == &exact   ? 0
+                                                : validator == &dear  ? 1
+                                                : validator == &sieve ? 2
+                                                                      : 3));
+                    const Eigen::Vector3d port = problem.ports.port(p);
+                    detail::BranchAndBound plain(growth, port, rotations);
+                    detail::BranchAndBound merging(mergingGrowth, port, rotations);
+                    const BestChains expected = plain.solve();
+                    const BestChains got = merging.solve();
+                    EXPECT_EQ(plain.mergedAway(), 0u);
+                    merged += merging.mergedAway();
+                    EXPECT_EQ(chainDifference(got.best, expected.best), "");
+                    EXPECT_EQ(chainDifference(got.pattern, expected.pattern), "");
+                    EXPECT_EQ(merging.tiedBest(), plain.tiedBest());
+                    EXPECT_EQ(merging.tiedPattern(), plain.tiedPattern());
+                    if (!got.best)
+                        continue;
+                    ++compared;
+                    const replay::Report report = testing_support::replayInProblem(Plan::fromChain(*got.best), problem);
+                    EXPECT_TRUE(report.ok) << report.summary();
+                }
+            }
+        }
+    EXPECT_GE(compared, 30u);
+    EXPECT_GT(merged, 0u);  // the merging was put to the test
 }

@@ -22,6 +22,11 @@ namespace needleplan
 
         bool isArcValid(const Arc &arc) const override;
         bool isSegmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const override;
+        /** \brief True: every check is a closed form. */
+        bool isCheap() const override
+        {
+            return true;
+        }
 
     private:
         double skinZ_;

@@ -34,6 +34,15 @@ namespace needleplan
             return true;
         }
 
+        /** \brief True if every one of its validators is cheap. */
+        bool isCheap() const override
+        {
+            for (const auto &v : validators_)
+                if (!v->isCheap())
+                    return false;
+            return true;
+        }
+
     private:
         std::vector<std::shared_ptr<const ArcValidator>> validators_;
     };
