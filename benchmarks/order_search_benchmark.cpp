@@ -6,6 +6,7 @@
 //
 // Usage: order_search_benchmark [--min-targets 3] [--max-targets 12] [--seeds 3] [--first-seed 1] [--grid 5]
 //        [--rotations 61] [--spheres 0] [--exhaustive-up-to 5] [--exact-up-to 8] [--beam-width 1024] [--threads 2]
+//        [--merge-states-from 10]
 #include "needleplan/plan/RandomProblem.h"
 #include "needleplan/search/MultiTargetSearch.h"
 #include "needleplan/solver/ProblemSolver.h"
@@ -33,6 +34,7 @@ namespace
         std::size_t minTargets{3}, maxTargets{12};
         unsigned firstSeed{1}, seeds{3}, grid{5}, rotations{61}, beamWidth{1024}, threads{2};
         std::size_t spheres{0}, exhaustiveUpTo{5}, exactUpTo{8};
+        std::size_t mergeStatesFrom{SearchSettings().mergeStatesFrom};
     };
 
     struct Run
@@ -48,6 +50,7 @@ namespace
         SearchSettings settings = settingsFor(problem, options.threads);
         settings.orderSearch = mode;
         settings.beamWidth = options.beamWidth;
+        settings.mergeStatesFrom = options.mergeStatesFrom;
         const MultiTargetSearch search(problem.radius, problem.targets, &validator, settings);
         const auto start = std::chrono::steady_clock::now();
         const SearchResult result = search.run(problem.ports);
@@ -92,6 +95,8 @@ namespace
         add("exhaustive-up-to", po::value(&o.exhaustiveUpTo)->default_value(5));
         add("exact-up-to", po::value(&o.exactUpTo)->default_value(8));
         add("beam-width", po::value(&o.beamWidth)->default_value(1024));
+        add("merge-states-from", po::value(&o.mergeStatesFrom)->default_value(o.mergeStatesFrom),
+            "branch and bound merges chains by state from this many targets on (SearchSettings)");
         add("threads", po::value(&o.threads)->default_value(2));
         po::variables_map vm;
         po::store(po::parse_command_line(argc, argv, description), vm);

@@ -101,53 +101,57 @@ namespace needleplan::detail
 
     void ChainStateTable::clear()
     {
-        buckets_.clear();
+        std::vector<Bucket>().swap(buckets_);  // its memory too
         used_ = 0;
-        lastSlot_ = nullptr;
     }
 
-    ChainStateTable::Slot &ChainStateTable::slotFor(const ChainState &state)
+    std::size_t ChainStateTable::slotFor(const ChainState &state) const
     {
-        Bucket &bucket = buckets_[std::size_t(state.low) & (buckets_.size() - 1)];
-        for (Slot &slot : bucket.slots)
-            if (!slot.used() || (slot.low == state.low && slot.high == state.high))
-                return slot;
+        const std::size_t bucket = std::size_t(state.low) & (buckets_.size() - 1);
+        const Slot *slots = buckets_[bucket].slots;
+        for (std::size_t k = 0; k < 2; ++k)
+            if (!slots[k].used() || (slots[k].low == state.low && slots[k].high == state.high))
+                return 2 * bucket + k;
         // Full: the dearer state gives way, as it stands for fewer chains.
-        return bucket.slots[0].any >= bucket.slots[1].any ? bucket.slots[0] : bucket.slots[1];
+        return 2 * bucket + (slots[0].any >= slots[1].any ? 0 : 1);
     }
 
-    ChainStateTable::Least ChainStateTable::find(const ChainState &state)
+    ChainStateTable::Least ChainStateTable::find(const ChainState &state) const
+    {
+        constexpr double kNone = std::numeric_limits<double>::infinity();
+        if (buckets_.empty())
+            return {kNone, kNone};
+        const std::size_t at = slotFor(state);
+        const Slot &slot = buckets_[at / 2].slots[at % 2];
+        if (slot.low == state.low && slot.high == state.high)
+            return {slot.any, slot.pattern};
+        return {kNone, kNone};
+    }
+
+    void ChainStateTable::record(const ChainState &state, double cost, bool pattern)
     {
         constexpr double kNone = std::numeric_limits<double>::infinity();
         if (buckets_.empty())
             buckets_.resize(kFirstBuckets);
-        last_ = state;
-        lastSlot_ = &slotFor(state);
-        if (lastSlot_->low == state.low && lastSlot_->high == state.high)
-            return {lastSlot_->any, lastSlot_->pattern};
-        return {kNone, kNone};
-    }
-
-    void ChainStateTable::record(double cost, bool pattern)
-    {
-        constexpr double kNone = std::numeric_limits<double>::infinity();
-        Slot *slot = lastSlot_;
-        if (slot->low != last_.low || slot->high != last_.high)
+        std::size_t at = slotFor(state);
+        Slot *slot = &buckets_[at / 2].slots[at % 2];
+        if (slot->low != state.low || slot->high != state.high)
         {
-            if (!slot->used())
-                ++used_;
-            // Kept at most half full while it may grow, so that few states give way.
-            if (2 * used_ > 2 * buckets_.size() && buckets_.size() < kMaxBuckets)
+            // A new state. The table is kept at most half full while it may grow, so that few
+            // states give way.
+            if (used_ + 1 > buckets_.size() && buckets_.size() < kMaxBuckets)
             {
                 grow();
-                slot = &slotFor(last_);
+                at = slotFor(state);
+                slot = &buckets_[at / 2].slots[at % 2];
             }
-            *slot = Slot{last_.low, last_.high, kNone, kNone};
+            if (!slot->used())
+                ++used_;
+            *slot = Slot{state.low, state.high, kNone, kNone};
         }
         slot->any = std::min(slot->any, cost);
         if (pattern)
             slot->pattern = std::min(slot->pattern, cost);
-        lastSlot_ = nullptr;
     }
 
     void ChainStateTable::grow()
@@ -159,7 +163,8 @@ namespace needleplan::detail
             for (const Slot &slot : bucket.slots)
                 if (slot.used())
                 {
-                    Slot &to = slotFor({slot.low, slot.high});
+                    const std::size_t at = slotFor({slot.low, slot.high});
+                    Slot &to = buckets_[at / 2].slots[at % 2];
                     used_ += to.used() ? 0 : 1;
                     to = slot;
                 }

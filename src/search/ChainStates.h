@@ -12,13 +12,16 @@
 
 namespace needleplan::detail
 {
-    /** What the rest of a search can add to a chain depends on the targets it has reached and on
-        its channel alone: the arcs the needle can retract to, each cut where it was left (and,
-        under a spin limit, the spins it has used). Chains of different orders meet in the same
-        state where their last insertions leave the same arcs at the same points: they then have
-        the same completions, arc for arc. A state is known by a 128-bit hash of the exact bits
-        of those numbers: two different states are taken for one with a chance of about
-        m^2 / 2^129 for m states met (below 1e-24 for the 2^20 a search keeps). */
+    /** What the rest of a search can add to a chain depends on the targets it has reached, on
+        its channel (the arcs the needle can retract to, each cut where it was left; and, under a
+        spin limit, the spins it has used) and on its damage, through rules that only get
+        stricter as the damage grows (the limit on the total length, the cuts of paths through
+        waypoints against the best so far). Two chains in the same state therefore have the same
+        completions, arc for arc, but for some the dearer one loses: a rule that is not monotone
+        in the damage would break this. A state is known by a 128-bit hash of the exact bits of
+        those numbers: taken for a random one, q lookups among m states mistake one state for
+        another with a chance of about q m / 2^128 (below 1e-20 for the 2^20 states a search
+        keeps and 10^12 lookups). */
     struct ChainState
     {
         std::uint64_t low{0}, high{0};
@@ -68,11 +71,11 @@ namespace needleplan::detail
 
         /** Forgets every state. */
         void clear();
-        /** The least damages recorded in \e state, and where to record another one there. */
-        Least find(const ChainState &state);
-        /** Records a valid chain of damage \e cost in the state find() looked up last (\e pattern
-            if it is one of the paper's pattern). */
-        void record(double cost, bool pattern);
+        /** The least damages recorded in \e state. */
+        Least find(const ChainState &state) const;
+        /** Records a valid chain of damage \e cost in \e state (\e pattern if it is one of the
+            paper's pattern). */
+        void record(const ChainState &state, double cost, bool pattern);
         /** The states kept. */
         std::size_t size() const
         {
@@ -93,13 +96,12 @@ namespace needleplan::detail
         {
             Slot slots[2];
         };
-        Slot &slotFor(const ChainState &state);
+        /** The slot of \e state in its bucket, else a free one, else the dearer one. */
+        std::size_t slotFor(const ChainState &state) const;
         void grow();
 
         std::vector<Bucket> buckets_;
         std::size_t used_{0};
-        ChainState last_;
-        Slot *lastSlot_{nullptr};
     };
 }  // namespace needleplan::detail
 

@@ -21,10 +21,11 @@ namespace needleplan::detail
             one 13 s with the mesh (docs/benchmarks.md). */
         constexpr std::size_t kInsertionsCheckedFirst = 2;
 
-        /** Chains are compared by state from this depth on (chains reaching four targets): two
-            chains of fewer targets share no state, as the first target fixes the root (the one
-            arc from the port) and the last the arc at the tip, and both lie on the channel. */
-        constexpr std::size_t kFirstComparedDepth = 3;
+        /** Chains are compared by state from this depth on (chains reaching three targets): two
+            chains of two targets share no state, as both arcs lie on the channel. From three on
+            they may: the middle target reached from either of its turning points on the first
+            arc, and the last from the first arc below both. */
+        constexpr std::size_t kFirstComparedDepth = 2;
 
         /** True if \e least is below \e cost by more than the round-off margin for a best so far
             of \e best (never where there is none yet: the margin is relative to it). */
@@ -364,7 +365,9 @@ namespace needleplan::detail
         // Under a node budget what is grown decides the answer: the check would change it there.
         if (depth < kInsertionsCheckedFirst && nodeBudget_ == kNoBudget && !growth_.isChainValid(tree_, node))
             return;
-        if (!admitState(node, depth))
+        const bool merging = mergesAt(depth);
+        const ChainState state = merging ? stateHashes_.stateOf(tree_, node) : ChainState{};
+        if (merging && !admitState(node, state))
             return;
         // Children live above this mark and are dropped when the branch is done; the lists of
         // each depth are kept between calls, so that the search does not allocate.
@@ -390,29 +393,35 @@ namespace needleplan::detail
             else if (depth + 2 == n)
                 noteTie(child);  // a complete chain's key is its damage
         }
+        if (merging && !growth_.checksAreCheap() && growth_.isKnownValid(tree_, node))
+            states_.record(state, tree_[node].cost, tree_[node].pattern);
         // The turns found on this branch's arcs go first: the nodes at their places change next.
         turns_.release(turnsMark);
         tree_.nodes.resize(mark);
         stateHashes_.truncate(mark);
     }
 
-    bool BranchAndBound::admitState(int node, std::size_t depth)
+    bool BranchAndBound::mergesAt(std::size_t depth) const
     {
-        if (depth < kFirstComparedDepth || nodeBudget_ != kNoBudget ||
-            growth_.targets().size() < growth_.settings().mergeStatesFrom)
-            return true;
-        const ChainState state = stateHashes_.stateOf(tree_, node);
+        return depth >= kFirstComparedDepth && nodeBudget_ == kNoBudget &&
+               growth_.targets().size() >= growth_.settings().mergeStatesFrom;
+    }
+
+    bool BranchAndBound::admitState(int node, const ChainState &state)
+    {
         if (dominated(state, node))
         {
             ++mergedAway_;
             return false;
         }
         // Only a valid chain may stand for its state: an invalid one has no valid completion.
-        // Checking each is the price, paid only where checks are closed forms.
-        const bool cheap = growth_.checksAreCheap();
-        if (cheap ? !growth_.isChainValid(tree_, node) : !growth_.isKnownValid(tree_, node))
-            return !cheap;
-        states_.record(tree_[node].cost, tree_[node].pattern);
+        // Where checks are closed forms each chain is checked now; else descend() keeps its
+        // state once a plan below it has had the whole chain checked.
+        if (!growth_.checksAreCheap())
+            return true;
+        if (!growth_.isChainValid(tree_, node))
+            return false;
+        states_.record(state, tree_[node].cost, tree_[node].pattern);
         return true;
     }
 

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 
@@ -190,7 +191,8 @@ namespace
             std::uint64_t bits = 0;
             const double x = arc.center.x() + arc.center.y() + arc.center.z();
             std::memcpy(&bits, &x, sizeof bits);
-            return exact_.isArcValid(arc) && (!sieve_ || (bits * 0x9e3779b97f4a7c15ULL) >> 62 != 0);
+            return exact_.isArcValid(arc) &&
+                   (!sieve_ || (arc.angle > 0.3 && (bits * 0x9e3779b97f4a7c15ULL) >> 62 != 0));
         }
         bool isSegmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const override
         {
@@ -211,7 +213,8 @@ TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
 {
     // Merging chains by state (SearchSettings::mergeStatesFrom) must give what the search gives
     // without it, bit for bit: the best chain and the best of the pattern, and the ties noted.
-    std::size_t merged = 0, compared = 0;
+    std::array<std::size_t, 4> merged{};  // by validator
+    std::size_t compared = 0;
     for (const std::uint64_t seed : {1, 2, 3})
         for (const std::size_t n : {6, 7})
         {
@@ -221,10 +224,10 @@ TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
                 problem.limits.maxSpins = unsigned(n + 2);  // binds for trees that spin back
             const AnalyticArcValidator exact(problem.ports.z, problem.tissue, problem.spheres, problem.radius);
             const TestValidator dear(exact, false, false), sieve(exact, true, true), dearSieve(exact, true, false);
-            for (const ArcValidator *validator :
-                 {static_cast<const ArcValidator *>(&exact), static_cast<const ArcValidator *>(&dear),
-                  static_cast<const ArcValidator *>(&sieve), static_cast<const ArcValidator *>(&dearSieve)})
+            const std::array<const ArcValidator *, 4> validators{&exact, &dear, &sieve, &dearSieve};
+            for (std::size_t v = 0; v < validators.size(); ++v)
             {
+                const ArcValidator *validator = validators[v];
                 SearchSettings settings = settingsFor(problem, 1);
                 settings.alsoPattern = true;
                 SearchSettings mergingSettings = settings;
@@ -236,18 +239,14 @@ TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
                 for (std::size_t p = 0; p < problem.ports.size(); ++p)
                 {
                     SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(n) + " targets, port " +
-                                 std::to_string(p) + ", validator " +
-                                 std::to_string(validator == &exact   ? 0
-                                                : validator == &dear  ? 1
-                                                : validator == &sieve ? 2
-                                                                      : 3));
+                                 std::to_string(p) + ", validator " + std::to_string(v));
                     const Eigen::Vector3d port = problem.ports.port(p);
                     detail::BranchAndBound plain(growth, port, rotations);
                     detail::BranchAndBound merging(mergingGrowth, port, rotations);
                     const BestChains expected = plain.solve();
                     const BestChains got = merging.solve();
                     EXPECT_EQ(plain.mergedAway(), 0u);
-                    merged += merging.mergedAway();
+                    merged[v] += merging.mergedAway();
                     EXPECT_EQ(chainDifference(got.best, expected.best), "");
                     EXPECT_EQ(chainDifference(got.pattern, expected.pattern), "");
                     EXPECT_EQ(merging.tiedBest(), plain.tiedBest());
@@ -261,5 +260,6 @@ TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
             }
         }
     EXPECT_GE(compared, 30u);
-    EXPECT_GT(merged, 0u);  // the merging was put to the test
+    for (std::size_t v = 0; v < merged.size(); ++v)
+        EXPECT_GT(merged[v], 0u) << "validator " << v;  // the merging was put to the test with each
 }
