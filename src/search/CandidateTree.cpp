@@ -928,14 +928,6 @@ namespace needleplan::detail
         return true;
     }
 
-    bool ChainGrowth::isKnownValid(const CandidateTree &tree, int node) const
-    {
-        for (int n = node; n >= 0; n = tree[n].parent)
-            if (tree[n].valid != 1 && validator_ != nullptr)
-                return false;
-        return true;
-    }
-
     bool ChainGrowth::isInsertionValid(const CandidateTree::Node &node) const
     {
         if (node.straight == 0.0)

@@ -156,8 +156,6 @@ namespace needleplan::detail
         /** True if every arc of the chain ending at \e node is allowed by the validator; each
             arc is checked once per tree and the answer kept on its node. */
         bool isChainValid(CandidateTree &tree, int node) const;
-        /** True if every arc of the chain ending at \e node has been checked and allowed. */
-        bool isKnownValid(const CandidateTree &tree, int node) const;
         /** True if checking a chain costs no more than closed forms (ArcValidator::isCheap()). */
         bool checksAreCheap() const
         {

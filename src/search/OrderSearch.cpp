@@ -393,8 +393,6 @@ namespace needleplan::detail
             else if (depth + 2 == n)
                 noteTie(child);  // a complete chain's key is its damage
         }
-        if (merging && !growth_.checksAreCheap() && growth_.isKnownValid(tree_, node))
-            states_.record(state, tree_[node].cost, tree_[node].pattern);
         // The turns found on this branch's arcs go first: the nodes at their places change next.
         turns_.release(turnsMark);
         tree_.nodes.resize(mark);
@@ -403,8 +401,11 @@ namespace needleplan::detail
 
     bool BranchAndBound::mergesAt(std::size_t depth) const
     {
+        // A chain stands for its state only if it is valid, so each compared chain is checked:
+        // only where checks are closed forms. With a mesh only the few chains a plan below had
+        // checked could stand for theirs; that merged too little to pay (docs/benchmarks.md).
         return depth >= kFirstComparedDepth && nodeBudget_ == kNoBudget &&
-               growth_.targets().size() >= growth_.settings().mergeStatesFrom;
+               growth_.targets().size() >= growth_.settings().mergeStatesFrom && growth_.checksAreCheap();
     }
 
     bool BranchAndBound::admitState(int node, const ChainState &state)
@@ -414,11 +415,7 @@ namespace needleplan::detail
             ++mergedAway_;
             return false;
         }
-        // Only a valid chain may stand for its state: an invalid one has no valid completion.
-        // Where checks are closed forms each chain is checked now; else descend() keeps its
-        // state once a plan below it has had the whole chain checked.
-        if (!growth_.checksAreCheap())
-            return true;
+        // Only a valid chain may stand for its state; an invalid one has no valid completion.
         if (!growth_.isChainValid(tree_, node))
             return false;
         states_.record(state, tree_[node].cost, tree_[node].pattern);

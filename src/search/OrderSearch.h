@@ -78,11 +78,11 @@ namespace needleplan::detail
         /** Records a tie if the complete chain ending at \e node is valid and as cheap as the best. */
         void noteTie(int node);
         bool blocked(int node) const;
-        /** True if chains at \e depth are compared by state (SearchSettings::mergeStatesFrom). */
+        /** True if chains at \e depth are compared by state (SearchSettings::mergeStatesFrom,
+            and checks that are closed forms). */
         bool mergesAt(std::size_t depth) const;
         /** False if the chain ending at \e node, in \e state, need not be grown: a cheaper one
-            met in its state, or, where checks are cheap, an arc of it refused; there it also
-            keeps its state. */
+            was met in its state, or an arc of it is refused; else keeps its state. */
         bool admitState(int node, const ChainState &state);
         /** True if a valid chain met in \e state is cheaper than the chain ending at \e node
             for every best it could still become (the best, and the best of the pattern). */

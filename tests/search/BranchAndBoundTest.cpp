@@ -176,10 +176,10 @@ TEST(BranchAndBound, AStoppedSearchAnswersAtLeastAsWellAsTheQuickBeam)
 
 namespace
 {
-    /** The analytic checks, and with \e sieve also the refusal of about one arc in four (by the
-        bits of its centre), so that many chains of a state are refused while others are not;
-        \e cheap or not, as a mesh's or an OMPL checker's is not (branch and bound then keeps
-        only the states of chains already known valid). */
+    /** The analytic checks, and with \e sieve also the refusal of short arcs and of about one
+        arc in four (by the bits of its centre), so that many chains of a state are refused while
+        others are not; \e cheap or not, as a mesh's or an OMPL checker's is not (branch and
+        bound then merges no chains). */
     class TestValidator : public ArcValidator
     {
     public:
@@ -260,6 +260,9 @@ TEST(BranchAndBound, ChainsMergedByStateChangeNoAnswer)
             }
         }
     EXPECT_GE(compared, 30u);
-    for (std::size_t v = 0; v < merged.size(); ++v)
-        EXPECT_GT(merged[v], 0u) << "validator " << v;  // the merging was put to the test with each
+    // The merging was put to the test with each cheap validator; dear checks merge nothing.
+    EXPECT_GT(merged[0], 0u);
+    EXPECT_EQ(merged[1], 0u);
+    EXPECT_GT(merged[2], 0u);
+    EXPECT_EQ(merged[3], 0u);
 }

@@ -19,8 +19,9 @@ namespace needleplan
         /** \brief True if the straight segment from \e a to \e b is allowed (straight-needle baseline). */
         virtual bool isSegmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const = 0;
         /** \brief True if a check costs no more than a closed form (no mesh or OMPL queries):
-            branch and bound then checks the partial chains it compares with each other, which
-            lets it drop more of them. False unless a validator says otherwise. */
+            branch and bound may then check every partial chain it compares with others, and
+            merge chains by state (SearchSettings::mergeStatesFrom). False unless a validator
+            says otherwise. */
         virtual bool isCheap() const
         {
             return false;

@@ -111,12 +111,13 @@ namespace needleplan
             rank order costs less than every floor left. The same results, bit for bit; off only
             to measure what it saves. */
         bool rotationFloors{true};
-        /** \brief Branch and bound on problems of at least this many targets: a valid partial
-            chain's state (its reached targets and the arcs it can retract to) is kept, and a
-            later chain met in a state at a higher damage is not grown, since each of its
-            completions costs more than the same completion of the first. The same results, bit
-            for bit (a state is known by a 128-bit hash, ChainStates.h). Below 10 targets it cost
-            more than it saved (docs/benchmarks.md); 0 merges always. */
+        /** \brief Branch and bound on problems of at least this many targets, where the checks
+            are closed forms (ArcValidator::isCheap()): a valid partial chain's state (its
+            reached targets and the arcs it can retract to) is kept, and a later chain met in a
+            state at a higher damage is not grown, since each of its completions costs more than
+            the same completion of the first. The same results, bit for bit (a state is known by
+            a 128-bit hash, ChainStates.h). Below 10 targets it cost about what it saved
+            (docs/benchmarks.md); 0 merges always. */
         std::size_t mergeStatesFrom{10};
         /** \brief Let each later arc start on any arc the needle can retract to (a tree of
             arcs), not only on the arc just inserted (the paper's pattern). */
